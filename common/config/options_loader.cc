@@ -1,0 +1,206 @@
+#include "common/config/options_loader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include "common/config/validation.pb.h"
+
+namespace mrslam {
+namespace {
+
+using google::protobuf::FieldDescriptor;
+using google::protobuf::Message;
+using google::protobuf::Reflection;
+
+// Collects the parser's errors with 1-based line and column (the parser counts from 0).
+class CollectingErrorCollector : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit CollectingErrorCollector(std::string source) : source_(std::move(source)) {}
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    Add(line, column, message);
+  }
+  void AddWarning(int line, google::protobuf::io::ColumnNumber column,
+                  const std::string& message) override {
+    Add(line, column, "warning: " + message);
+  }
+  std::string Joined() const {
+    std::string out;
+    for (const std::string& e : errors_) out += (out.empty() ? "" : "; ") + e;
+    return out;
+  }
+  bool empty() const { return errors_.empty(); }
+
+ private:
+  void Add(int line, int column, const std::string& message) {
+    std::ostringstream os;
+    os << source_ << ":" << line + 1 << ":" << column + 1 << ": " << message;
+    errors_.push_back(os.str());
+  }
+  std::string source_;
+  std::vector<std::string> errors_;
+};
+
+std::string FormatNumber(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+bool IsNumeric(const FieldDescriptor* field) {
+  switch (field->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_INT32:
+    case FieldDescriptor::CPPTYPE_INT64:
+    case FieldDescriptor::CPPTYPE_UINT32:
+    case FieldDescriptor::CPPTYPE_UINT64:
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+    case FieldDescriptor::CPPTYPE_FLOAT:
+      return true;
+    default:
+      return false;
+  }
+}
+
+double NumericValue(const Message& m, const Reflection* r, const FieldDescriptor* f, int index) {
+  const bool rep = f->is_repeated();
+  switch (f->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_INT32:
+      return rep ? r->GetRepeatedInt32(m, f, index) : r->GetInt32(m, f);
+    case FieldDescriptor::CPPTYPE_INT64:
+      return static_cast<double>(rep ? r->GetRepeatedInt64(m, f, index) : r->GetInt64(m, f));
+    case FieldDescriptor::CPPTYPE_UINT32:
+      return rep ? r->GetRepeatedUInt32(m, f, index) : r->GetUInt32(m, f);
+    case FieldDescriptor::CPPTYPE_UINT64:
+      return static_cast<double>(rep ? r->GetRepeatedUInt64(m, f, index) : r->GetUInt64(m, f));
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+      return rep ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f);
+    case FieldDescriptor::CPPTYPE_FLOAT:
+      return rep ? r->GetRepeatedFloat(m, f, index) : r->GetFloat(m, f);
+    default:
+      return 0.0;
+  }
+}
+
+void CheckNumber(const std::string& path, double value, const google::protobuf::FieldOptions& o,
+                 std::vector<std::string>* problems) {
+  if (!std::isfinite(value)) {
+    problems->push_back(path + ": " + FormatNumber(value) + " is not a finite number");
+    return;
+  }
+  if (o.HasExtension(config::min) && value < o.GetExtension(config::min)) {
+    problems->push_back(path + ": " + FormatNumber(value) + " is below the minimum " +
+                        FormatNumber(o.GetExtension(config::min)));
+  }
+  if (o.HasExtension(config::max) && value > o.GetExtension(config::max)) {
+    problems->push_back(path + ": " + FormatNumber(value) + " is above the maximum " +
+                        FormatNumber(o.GetExtension(config::max)));
+  }
+  if (o.HasExtension(config::greater_than) && !(value > o.GetExtension(config::greater_than))) {
+    problems->push_back(path + ": " + FormatNumber(value) + " must be greater than " +
+                        FormatNumber(o.GetExtension(config::greater_than)));
+  }
+}
+
+void Validate(const Message& message, const std::string& prefix,
+              std::vector<std::string>* problems) {
+  const google::protobuf::Descriptor* d = message.GetDescriptor();
+  const Reflection* r = message.GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    const std::string path = prefix.empty() ? f->name() : prefix + "." + f->name();
+    const google::protobuf::FieldOptions& o = f->options();
+    if (f->is_repeated()) {
+      const int n = r->FieldSize(message, f);
+      if (o.GetExtension(config::non_empty) && n == 0) {
+        problems->push_back(path + ": must not be empty");
+      }
+      for (int k = 0; k < n; ++k) {
+        const std::string item = path + "[" + std::to_string(k) + "]";
+        if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+          Validate(r->GetRepeatedMessage(message, f, k), item, problems);
+        } else if (IsNumeric(f)) {
+          CheckNumber(item, NumericValue(message, r, f, k), o, problems);
+        }
+      }
+      continue;
+    }
+    if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+      // Unset sub-messages hold their defaults: validate those too, so a bad default in a
+      // .proto is caught by the first test that loads it.
+      Validate(r->GetMessage(message, f), path, problems);
+    } else if (IsNumeric(f)) {
+      CheckNumber(path, NumericValue(message, r, f, -1), o, problems);
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_STRING &&
+               o.GetExtension(config::non_empty) && r->GetString(message, f).empty()) {
+      problems->push_back(path + ": must not be empty");
+    }
+  }
+}
+
+}  // namespace
+
+Status ParseOptionsText(const std::string& text, const std::string& source_name,
+                        Message* options) {
+  CollectingErrorCollector errors(source_name);
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.MergeFromString(text, options) || !errors.empty()) {
+    return Status::Error(errors.empty() ? source_name + ": cannot parse" : errors.Joined());
+  }
+  return Status::Ok();
+}
+
+Status LoadOptionsFile(const std::string& path, Message* options) {
+  std::ifstream in(path);
+  if (!in) return Status::Error(path + ": cannot open the configuration file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return Status::Error(path + ": read error");
+  Status parsed = ParseOptionsText(buffer.str(), path, options);
+  if (!parsed.ok()) return parsed;
+  Status valid = CheckOptions(*options);
+  if (!valid.ok()) return Status::Error(path + ": " + valid.message());
+  return Status::Ok();
+}
+
+Status ApplyOptionOverride(const std::string& assignment, Message* options) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    return Status::Error("override \"" + assignment + "\": expected field.path=value");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  // "a.b.c=v" becomes the text "a { b { c: v } }", merged over the current options.
+  std::string text, closing;
+  size_t start = 0;
+  for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
+    text += path.substr(start, dot - start) + " { ";
+    closing += " }";
+    start = dot + 1;
+  }
+  text += path.substr(start) + ": " + value + closing;
+  Status parsed = ParseOptionsText(text, "override " + path, options);
+  if (!parsed.ok()) return parsed;
+  return CheckOptions(*options);
+}
+
+std::vector<std::string> ValidateOptions(const Message& options) {
+  std::vector<std::string> problems;
+  Validate(options, "", &problems);
+  return problems;
+}
+
+Status CheckOptions(const Message& options) {
+  const std::vector<std::string> problems = ValidateOptions(options);
+  if (problems.empty()) return Status::Ok();
+  std::string joined;
+  for (const std::string& p : problems) joined += (joined.empty() ? "" : "; ") + p;
+  return Status::Error(joined);
+}
+
+}  // namespace mrslam

@@ -1,0 +1,40 @@
+#ifndef MRSLAM_COMMON_CONFIG_OPTIONS_LOADER_H_
+#define MRSLAM_COMMON_CONFIG_OPTIONS_LOADER_H_
+
+// Loads options messages from Protobuf text format and validates them against the limits
+// declared in their .proto (common/config/validation.proto). Errors name the place:
+//   "line.pbtxt:3:7: Message type "mrslam.X" has no field named "lamda"."
+//   "breakpoints.lambda_deg: 120 is above the maximum 89"
+// Options are validated once, at start; a service refuses to run with a bad value.
+
+#include <string>
+#include <vector>
+
+#include <google/protobuf/message.h>
+
+#include "common/status/status.h"
+
+namespace mrslam {
+
+// Parses `text` into `options` (merging over what is already set: defaults, or an
+// earlier file). `source_name` prefixes syntax errors, which carry 1-based line:column.
+Status ParseOptionsText(const std::string& text, const std::string& source_name,
+                        google::protobuf::Message* options);
+
+// Reads the file at `path` and parses it as above, then validates the result.
+Status LoadOptionsFile(const std::string& path, google::protobuf::Message* options);
+
+// Applies one command-line override "field.sub_field=value" (a value as text format
+// writes it: 12, 0.5, true, NAME, "text"). Then validate.
+Status ApplyOptionOverride(const std::string& assignment, google::protobuf::Message* options);
+
+// Checks every set or defaulted field against its declared limits, recursively.
+// Returns one "path: what is wrong" per problem; empty when valid.
+std::vector<std::string> ValidateOptions(const google::protobuf::Message& options);
+
+// ValidateOptions folded into a Status (problems joined by "; ").
+Status CheckOptions(const google::protobuf::Message& options);
+
+}  // namespace mrslam
+
+#endif  // MRSLAM_COMMON_CONFIG_OPTIONS_LOADER_H_

@@ -1,0 +1,119 @@
+#include "common/config/options_loader.h"
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/unit/config/test_options.pb.h"
+
+namespace mrslam {
+namespace {
+
+using ::testing::HasSubstr;
+
+class OptionsLoaderTest : public ::testing::Test {
+ protected:
+  std::string WriteFile(const std::string& text) {
+    const std::string path = ::testing::TempDir() + "/options_loader_test_" +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                             ".pbtxt";
+    std::ofstream(path) << text;
+    return path;
+  }
+  test::TestOptions options_;
+};
+
+TEST_F(OptionsLoaderTest, GoodFileLoadsAndKeepsDefaultsForOmittedFields) {
+  const std::string path = WriteFile(
+      "# a comment\n"
+      "particles: 30\n"
+      "breakpoints { lambda_deg: 12.5 }\n"
+      "periods_s: [0.1, 0.4]\n"
+      "filter: FASTSLAM1\n");
+  const Status status = LoadOptionsFile(path, &options_);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(options_.particles(), 30);
+  EXPECT_DOUBLE_EQ(options_.breakpoints().lambda_deg(), 12.5);
+  EXPECT_DOUBLE_EQ(options_.breakpoints().sigma_r(), 0.01);  // default
+  EXPECT_EQ(options_.robot_id(), "wheelchair");
+  EXPECT_EQ(options_.periods_s_size(), 2);
+  EXPECT_EQ(options_.filter(), test::TestOptions::FASTSLAM1);
+}
+
+TEST_F(OptionsLoaderTest, ValueAboveMaximumNamesTheField) {
+  const Status status = LoadOptionsFile(WriteFile("breakpoints { lambda_deg: 120 }\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("breakpoints.lambda_deg: 120 is above the maximum 89"));
+}
+
+TEST_F(OptionsLoaderTest, ValueBelowMinimumNamesTheField) {
+  const Status status = LoadOptionsFile(WriteFile("particles: 0\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("particles: 0 is below the minimum 1"));
+}
+
+TEST_F(OptionsLoaderTest, ExclusiveBoundAndRepeatedElements) {
+  const Status status =
+      LoadOptionsFile(WriteFile("breakpoints { sigma_r: 0 }\nperiods_s: [0.1, -1]\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("breakpoints.sigma_r: 0 must be greater than 0"));
+  EXPECT_THAT(status.message(), HasSubstr("periods_s[1]: -1 must be greater than 0"));
+}
+
+TEST_F(OptionsLoaderTest, NonFiniteValueIsRejected) {
+  const Status status = LoadOptionsFile(WriteFile("breakpoints { sigma_r: nan }\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("breakpoints.sigma_r: nan is not a finite number"));
+}
+
+TEST_F(OptionsLoaderTest, EmptyRequiredStringIsRejected) {
+  const Status status = LoadOptionsFile(WriteFile("robot_id: \"\"\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("robot_id: must not be empty"));
+}
+
+TEST_F(OptionsLoaderTest, UnknownFieldGivesLineAndColumn) {
+  const std::string path = WriteFile("particles: 10\n  partcles: 3\n");
+  const Status status = LoadOptionsFile(path, &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr(path + ":2:"));
+  EXPECT_THAT(status.message(), HasSubstr("no field named \"partcles\""));
+}
+
+TEST_F(OptionsLoaderTest, SyntaxErrorGivesLineAndColumn) {
+  const std::string path = WriteFile("particles: 10\nbreakpoints { lambda_deg: 3\n");
+  const Status status = LoadOptionsFile(path, &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr(path + ":3:"));
+}
+
+TEST_F(OptionsLoaderTest, WrongTypeIsASyntaxError) {
+  const Status status = LoadOptionsFile(WriteFile("particles: many\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr(":1:12: Expected integer, got: many"));
+}
+
+TEST_F(OptionsLoaderTest, MissingFileIsReported) {
+  const Status status = LoadOptionsFile("/nonexistent/x.pbtxt", &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("cannot open"));
+}
+
+TEST_F(OptionsLoaderTest, OverrideSetsNestedFieldAndIsValidated) {
+  ASSERT_TRUE(ApplyOptionOverride("breakpoints.lambda_deg=15", &options_).ok());
+  EXPECT_DOUBLE_EQ(options_.breakpoints().lambda_deg(), 15.0);
+  ASSERT_TRUE(ApplyOptionOverride("filter=FASTSLAM1", &options_).ok());
+  EXPECT_EQ(options_.filter(), test::TestOptions::FASTSLAM1);
+
+  const Status bad = ApplyOptionOverride("breakpoints.lambda_deg=95", &options_);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.message(), HasSubstr("breakpoints.lambda_deg: 95 is above the maximum 89"));
+  EXPECT_FALSE(ApplyOptionOverride("no_equals_sign", &options_).ok());
+  EXPECT_FALSE(ApplyOptionOverride("nosuchfield=1", &options_).ok());
+}
+
+}  // namespace
+}  // namespace mrslam
