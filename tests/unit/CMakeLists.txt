@@ -1,6 +1,4 @@
 # One folder per module of common/, tests named after what they test.
-add_subdirectory(time)
-add_subdirectory(geometry)
-add_subdirectory(config)
-add_subdirectory(logging)
-add_subdirectory(dds)
+foreach(module time geometry config logging io lines pose holds motion fusion sim slam eval plot dds)
+  add_subdirectory(${module})
+endforeach()

@@ -1,0 +1,1 @@
+mrslam_add_library(check SOURCES check.h)

@@ -1,0 +1,1 @@
+mrslam_add_library(time SOURCES time.h time.cc)
