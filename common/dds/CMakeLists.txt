@@ -1,0 +1,14 @@
+# The only library that talks to Cyclone DDS: RAII entities, QoS profiles, the waitset
+# reactor and the IDL <-> core conversions. Nothing else includes dds/dds.h.
+mrslam_add_library(dds
+  SOURCES
+    conversions.h conversions.cc
+    dds_error.h dds_error.cc
+    entity.h
+    idl_traits.h
+    participant.h participant.cc
+    qos_profiles.h qos_profiles.cc
+    reactor.h reactor.cc
+    typed_entities.h
+  DEPS mrslam::idl CycloneDDS::ddsc mrslam::sensor mrslam::map mrslam::health mrslam::status
+    mrslam::time)

@@ -1,0 +1,8 @@
+# Processes over DDS on loopback; each test its own domain (tests/support/test_domains.h).
+add_executable(dds_peer dds_peer.cc)
+target_link_libraries(dds_peer PRIVATE mrslam::dds CLI11::CLI11)
+mrslam_target_defaults(dds_peer)
+
+mrslam_add_test(dds_two_process_test SOURCES dds_two_process_test.cc
+  DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 60)
+add_dependencies(dds_two_process_test dds_peer)

@@ -1,0 +1,46 @@
+#ifndef MRSLAM_TESTS_SUPPORT_TEST_DOMAINS_H_
+#define MRSLAM_TESTS_SUPPORT_TEST_DOMAINS_H_
+
+// Every test that talks DDS gets its own domain id, listed here once so that no two tests
+// share one: with `ctest -j` they run in parallel and must never see each other. Cyclone
+// maps domain d to ports 7400 + 250 d + ..., so ids stay below 230.
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace mrslam::testing {
+
+enum TestDomain : int {
+  kReactorTestDomain = 101,
+  kQosProfilesTestDomain = 102,
+  kTwoProcessOrderDomain = 110,
+  kTwoProcessDeadlineDomain = 111,
+  kTwoProcessKillDomain = 112,
+  kTwoProcessIncompatibleDomain = 113,
+  kRoundTripBenchDomain = 120,
+};
+
+// deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
+// as the XML text dds_create_domain takes: tests stay on loopback and notice a killed
+// peer quickly.
+inline std::string LoopbackConfig(const std::string& lease = "") {
+  std::ifstream in(std::string(MRSLAM_SOURCE_DIR) + "/deploy/cyclonedds/loopback.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  if (!lease.empty()) {
+    const std::string open = "<LeaseDuration>", close = "</LeaseDuration>";
+    const size_t a = xml.find(open), b = xml.find(close);
+    if (a != std::string::npos && b != std::string::npos) {
+      xml.replace(a + open.size(), b - a - open.size(), lease);
+    }
+  }
+  // dds_create_domain takes the XML itself; drop the declaration line it does not need.
+  if (xml.rfind("<?xml", 0) == 0) xml = xml.substr(xml.find("?>") + 2);
+  return xml;
+}
+
+}  // namespace mrslam::testing
+
+#endif  // MRSLAM_TESTS_SUPPORT_TEST_DOMAINS_H_

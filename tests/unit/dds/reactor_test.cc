@@ -1,0 +1,86 @@
+#include "common/dds/reactor.h"
+
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "common/dds/conversions.h"
+#include "tests/support/test_domains.h"
+
+namespace mrslam::dds {
+namespace {
+
+class ReactorTest : public ::testing::Test {
+ protected:
+  ReactorTest()
+      : participant_(mrslam::testing::kReactorTestDomain, mrslam::testing::LoopbackConfig()),
+        topic_(participant_, topics::kGyro, "reactor_test/"),
+        writer_(participant_, topic_),
+        reader_(participant_, topic_, "chair1"),
+        reactor_(participant_) {}
+
+  void WriteGyro(const std::string& robot, uint64_t seq) {
+    YawRateSample s;
+    s.seq = seq;
+    s.stamp = Time::FromNanoseconds(static_cast<int64_t>(seq) * 1000);
+    s.yaw_rate = 0.5;
+    mrslam_YawRate msg;
+    ToIdl(s, robot, &msg);
+    ASSERT_TRUE(writer_.Write(msg).ok());
+  }
+
+  Participant participant_;
+  Topic<mrslam_YawRate> topic_;
+  Writer<mrslam_YawRate> writer_;
+  Reader<mrslam_YawRate> reader_;
+  Reactor reactor_;
+};
+
+TEST_F(ReactorTest, DispatchesDataOfItsRobotOnlyAndMatches) {
+  std::vector<uint64_t> seqs;
+  uint32_t matched = 0;
+  reactor_.OnData(reader_, [&](const mrslam_YawRate& m, const dds_sample_info_t&) {
+    seqs.push_back(m.seq);
+  });
+  reactor_.OnPublicationMatched(writer_.handle(), [&](const dds_publication_matched_status_t& s) {
+    matched = s.current_count;
+  });
+  for (int i = 0; i < 50 && matched == 0; ++i) reactor_.WaitAndDispatch(Duration::Milliseconds(20));
+  EXPECT_EQ(matched, 1u);
+  WriteGyro("chair1", 1);
+  WriteGyro("chair2", 2);  // another wheelchair on the same domain
+  WriteGyro("chair1", 3);
+  for (int i = 0; i < 50 && seqs.size() < 2; ++i) reactor_.WaitAndDispatch(Duration::Milliseconds(20));
+  EXPECT_EQ(seqs, (std::vector<uint64_t>{1, 3}));
+  EXPECT_EQ(reader_.other_robot_samples(), 1u);
+}
+
+TEST_F(ReactorTest, StopFromAnotherThreadEndsRun) {
+  int idle_calls = 0;
+  std::thread stopper([this] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    reactor_.Stop();
+  });
+  const auto start = std::chrono::steady_clock::now();
+  reactor_.Run(Duration::Milliseconds(10), [&] { ++idle_calls; });
+  stopper.join();
+  EXPECT_TRUE(reactor_.stopped());
+  EXPECT_GT(idle_calls, 0) << "periodic work must run while no sample arrives";
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_EQ(reactor_.WaitAndDispatch(Duration::Milliseconds(10)), 0);
+}
+
+TEST(DdsErrorTest, MessageCarriesTheDdsReturnCodeText) {
+  // An invalid domain id: creating a participant fails with a DDS error, not a crash.
+  try {
+    Participant p(DDS_DOMAIN_DEFAULT - 1, mrslam::testing::LoopbackConfig());
+    FAIL() << "expected DdsError";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("creating"), std::string::npos) << e.what();
+    EXPECT_LT(e.code(), 0);
+  }
+}
+
+}  // namespace
+}  // namespace mrslam::dds
