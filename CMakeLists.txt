@@ -26,6 +26,7 @@ find_package(Protobuf REQUIRED)  # CMake's FindProtobuf: Debian ships no Protobu
 find_package(spdlog REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC32 of recording records
 find_package(CLI11 CONFIG REQUIRED)  # command-line parsing for the services and the tool
 
 # Flags for code we write (generated code is compiled without them).

@@ -10,5 +10,6 @@ mrslam_add_library(dds
     qos_profiles.h qos_profiles.cc
     reactor.h reactor.cc
     typed_entities.h
+  PROTOS dds_options.proto
   DEPS mrslam::idl CycloneDDS::ddsc mrslam::sensor mrslam::map mrslam::health mrslam::status
-    mrslam::time)
+    mrslam::time mrslam::config)

@@ -17,3 +17,5 @@ function(mrslam_add_benchmark name)
   add_test(NAME ${name} COMMAND ${name} ${ARG_ARGS})
   set_tests_properties(${name} PROPERTIES LABELS bench TIMEOUT 900 RUN_SERIAL TRUE)
 endfunction()
+
+mrslam_add_benchmark(dds_round_trip_bench SOURCES dds_round_trip_bench.cc DEPS mrslam::dds)

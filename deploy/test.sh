@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The test command (README quickstart, second command; .ci/run calls it and nothing else):
+# installs the Debian packages, configures, builds everything (benchmarks included, so
+# they keep compiling), runs the whole ctest suite except the benchmarks, then builds the
+# unit tests again with AddressSanitizer + UndefinedBehaviorSanitizer and runs them.
+#
+#   deploy/test.sh [--no-sanitize] [--jobs N]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+sanitize=1
+jobs=$(nproc)
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --no-sanitize) sanitize=0 ;;
+    --jobs) jobs="$2"; shift ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    *) echo "test.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+start=$(date +%s)
+deploy/install-deps.sh
+
+echo "== configure and build (build/)"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMRSLAM_WERROR=ON >/dev/null
+cmake --build build -j"$jobs"
+echo "== ctest (all but the benchmarks)"
+ctest --test-dir build -LE bench -j"$jobs" --output-on-failure --timeout 300
+
+if [[ $sanitize -eq 1 ]]; then
+  echo "== ASan + UBSan build of the unit tests (build-asan/)"
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DMRSLAM_SANITIZE=ON -DMRSLAM_BUILD_BENCHMARKS=OFF -DMRSLAM_WERROR=ON >/dev/null
+  cmake --build build-asan -j"$jobs"
+  echo "== ctest -L unit under sanitizers"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan -L unit -j"$jobs" --output-on-failure --timeout 600
+fi
+echo "== deploy/test.sh passed in $(( $(date +%s) - start )) s"
