@@ -1,1 +1,6 @@
-mrslam_add_library(health SOURCES health_report.h health_report.cc DEPS mrslam::time)
+mrslam_add_library(health
+  SOURCES
+    health_report.h health_report.cc
+    input_monitor.h input_monitor.cc
+    latency_tracker.h latency_tracker.cc
+  DEPS mrslam::time mrslam::check)

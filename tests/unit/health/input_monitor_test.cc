@@ -1,0 +1,69 @@
+#include "common/health/input_monitor.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace mrslam {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(InputMonitorTest, RequiredInputWithoutWriterIsDegradedOptionalIsNot) {
+  InputMonitor monitor;
+  monitor.AddInput("mrslam/odometry", true);
+  monitor.AddInput("mrslam/gyro", false);
+  std::string why;
+  EXPECT_EQ(monitor.State(&why), ServiceState::kDegraded);
+  EXPECT_THAT(why, HasSubstr("mrslam/odometry: no writer yet"));
+  EXPECT_THAT(why, HasSubstr("mrslam/gyro: not published (optional)"));
+
+  monitor.OnWriterAlive("mrslam/odometry", true);
+  monitor.OnSample("mrslam/odometry", Time::FromNanoseconds(10));
+  EXPECT_EQ(monitor.State(&why), ServiceState::kOk);
+}
+
+TEST(InputMonitorTest, DeadlineMissDegradesUntilTheNextSample) {
+  InputMonitor monitor;
+  monitor.AddInput("mrslam/odometry", true);
+  monitor.OnWriterAlive("mrslam/odometry", true);
+  monitor.OnSample("mrslam/odometry", Time::FromNanoseconds(10));
+  monitor.OnDeadlineMissed("mrslam/odometry", 2);
+  std::string why;
+  EXPECT_EQ(monitor.State(&why), ServiceState::kDegraded);
+  EXPECT_THAT(why, HasSubstr("deadline missed"));
+  EXPECT_EQ(monitor.input("mrslam/odometry").deadline_misses, 2u);
+  monitor.OnSample("mrslam/odometry", Time::FromNanoseconds(20));
+  EXPECT_EQ(monitor.State(&why), ServiceState::kOk);
+}
+
+TEST(InputMonitorTest, LostWriterIsReportedAndCountsAreKept) {
+  InputMonitor monitor;
+  monitor.AddInput("mrslam/lines", true);
+  monitor.OnWriterAlive("mrslam/lines", true);
+  monitor.OnSample("mrslam/lines", Time::FromNanoseconds(30));
+  monitor.OnSample("mrslam/lines", Time::FromNanoseconds(20));  // older: last stamp stays
+  monitor.OnLate("mrslam/lines");
+  monitor.OnDropped("mrslam/lines");
+  monitor.OnWriterAlive("mrslam/lines", false);
+  std::string why;
+  EXPECT_EQ(monitor.State(&why), ServiceState::kDegraded);
+  EXPECT_THAT(why, HasSubstr("mrslam/lines: writer lost"));
+  const InputHealth& h = monitor.input("mrslam/lines");
+  EXPECT_EQ(h.received, 2u);
+  EXPECT_EQ(h.last_stamp.ns(), 30);
+  EXPECT_EQ(h.late_samples, 1u);
+  EXPECT_EQ(h.dropped_samples, 1u);
+  EXPECT_EQ(monitor.Inputs().size(), 1u);
+}
+
+TEST(StampCheckTest, RejectsStampsFromTheFutureAndTheFarPast) {
+  const Time now = Time::FromSeconds(1000.0);
+  const StampLimits limits;
+  EXPECT_EQ(CheckStamp(now, now, limits), StampVerdict::kOk);
+  EXPECT_EQ(CheckStamp(now + Duration::Seconds(4.9), now, limits), StampVerdict::kOk);
+  EXPECT_EQ(CheckStamp(now + Duration::Seconds(5.1), now, limits), StampVerdict::kFromTheFuture);
+  EXPECT_EQ(CheckStamp(now - Duration::Seconds(61), now, limits), StampVerdict::kFromTheFarPast);
+}
+
+}  // namespace
+}  // namespace mrslam
