@@ -15,6 +15,7 @@ option(MRSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(MRSLAM_BUILD_TESTS "Build the unit, integration and system tests" ON)
 option(MRSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(MRSLAM_WERROR "Treat warnings in our own code as errors" OFF)
+option(MRSLAM_BUILD_SERVICES "Build the services and the mrslam tool (off: libraries and unit tests only)" ON)
 
 if(MRSLAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -95,7 +96,9 @@ endfunction()
 
 add_subdirectory(idl)
 add_subdirectory(common)
-add_subdirectory(services)
+if(MRSLAM_BUILD_SERVICES)
+  add_subdirectory(services)
+endif()
 
 if(MRSLAM_BUILD_TESTS OR MRSLAM_BUILD_BENCHMARKS)
   enable_testing()

@@ -4,7 +4,7 @@
 set(MRSLAM_COMMON_MODULES
   time status check geometry sensor map health config logging
   io lines pose holds motion fusion sim slam eval plot
-  dds)
+  estimator dds)
 foreach(module ${MRSLAM_COMMON_MODULES})
   add_subdirectory(${module})
 endforeach()

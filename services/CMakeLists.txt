@@ -1,1 +1,7 @@
+add_subdirectory(common)
 add_subdirectory(cli)
+add_subdirectory(line_extractor)
+add_subdirectory(acquisition)
+add_subdirectory(estimator)
+add_subdirectory(map_server)
+add_subdirectory(recorder)

@@ -1,1 +1,21 @@
 # Owned by the io module; see mrslam_add_library in the top CMakeLists.txt.
+
+# --- engineer sim: map files, recordings, CARMEN writer ---
+find_package(ZLIB REQUIRED)
+mrslam_add_library(map_file SOURCES map_file.h map_file.cc PROTOS line_map.proto
+  DEPS mrslam::map mrslam::status PRIVATE_DEPS ZLIB::ZLIB)
+mrslam_add_library(recording SOURCES recording.h recording.cc PROTOS recording.proto
+  DEPS mrslam::map_file mrslam::sensor mrslam::map mrslam::status PRIVATE_DEPS ZLIB::ZLIB)
+mrslam_add_library(carmen_writer SOURCES carmen_writer.h carmen_writer.cc
+  DEPS mrslam::sensor mrslam::geometry mrslam::time mrslam::status)
+# --- end engineer sim ---
+
+# --- engineer lines: CARMEN text log reader (FLASER, ROBOTLASER1, ODOM) ---
+mrslam_add_library(carmen SOURCES carmen_reader.h carmen_reader.cc
+  DEPS mrslam::sensor mrslam::geometry mrslam::time mrslam::status)
+# --- end engineer lines ---
+
+# --- lead: a whole log's sensor inputs, from CARMEN or a recording ---
+mrslam_add_library(sensor_log SOURCES sensor_log.h sensor_log.cc
+  DEPS mrslam::sensor mrslam::status PRIVATE_DEPS mrslam::carmen mrslam::recording)
+# --- end lead ---

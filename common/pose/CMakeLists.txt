@@ -1,1 +1,6 @@
 # Owned by the pose module; see mrslam_add_library in the top CMakeLists.txt.
+mrslam_add_library(pose
+  SOURCES
+    pose_from_lines.h pose_from_lines.cc
+    araujo_pose.h araujo_pose.cc
+  DEPS mrslam::geometry Eigen3::Eigen)

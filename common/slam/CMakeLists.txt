@@ -1,1 +1,13 @@
 # Owned by the slam module; see mrslam_add_library in the top CMakeLists.txt.
+mrslam_add_library(slam
+  SOURCES
+    line_landmark.h line_landmark.cc
+    landmark_store.h landmark_store.cc
+    path_tree.h path_tree.cc
+    resampling.h resampling.cc
+    data_association.h data_association.cc
+    fastslam.h fastslam.cc
+  PROTOS fastslam_options.proto
+  DEPS mrslam::geometry mrslam::time mrslam::sensor mrslam::map mrslam::status mrslam::config
+    mrslam::motion mrslam::pose Eigen3::Eigen
+  PRIVATE_DEPS mrslam::check)

@@ -8,6 +8,14 @@
 namespace mrslam::cli {
 
 Command AddVersionCommand(CLI::App& tool);
+Command AddEvalCommand(CLI::App& tool);
+Command AddPlotCommand(CLI::App& tool);
+Command AddSlamCommand(CLI::App& tool);
+Command AddHoldsCommand(CLI::App& tool);
+Command AddLinesCommand(CLI::App& tool);
+Command AddLinesArticleCommand(CLI::App& tool);
+Command AddSimCommand(CLI::App& tool);
+Command AddConvertCommand(CLI::App& tool);
 
 }  // namespace mrslam::cli
 

@@ -10,6 +10,14 @@ int main(int argc, char** argv) {
   tool.require_subcommand(1);
   std::vector<mrslam::cli::Command> commands = {
       mrslam::cli::AddVersionCommand(tool),
+      mrslam::cli::AddEvalCommand(tool),
+      mrslam::cli::AddPlotCommand(tool),
+      mrslam::cli::AddSlamCommand(tool),
+      mrslam::cli::AddHoldsCommand(tool),
+      mrslam::cli::AddLinesCommand(tool),
+      mrslam::cli::AddLinesArticleCommand(tool),
+      mrslam::cli::AddSimCommand(tool),
+      mrslam::cli::AddConvertCommand(tool),
   };
   CLI11_PARSE(tool, argc, argv);
   for (const mrslam::cli::Command& command : commands) {

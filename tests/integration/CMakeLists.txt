@@ -6,3 +6,11 @@ mrslam_target_defaults(dds_peer)
 mrslam_add_test(dds_two_process_test SOURCES dds_two_process_test.cc
   DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 60)
 add_dependencies(dds_two_process_test dds_peer)
+
+# The services as processes. The binaries must be built first.
+if(TARGET mrslam-estimator)
+  mrslam_add_test(pipeline_test SOURCES pipeline_test.cc
+    DEPS mrslam::eval mrslam::map_file mrslam::recording LABELS "integration;dds" TIMEOUT 300)
+  add_dependencies(pipeline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
+    mrslam-map-server mrslam-recorder)
+endif()

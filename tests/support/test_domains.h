@@ -19,6 +19,11 @@ enum TestDomain : int {
   kTwoProcessKillDomain = 112,
   kTwoProcessIncompatibleDomain = 113,
   kRoundTripBenchDomain = 120,
+  kPipelineSimDomain = 130,
+  kPipelineCarmenDomain = 131,
+  kEstimatorFaultDomain = 132,
+  kMapServerRestartDomain = 133,
+  kBadSamplesDomain = 134,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),

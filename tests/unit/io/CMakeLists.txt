@@ -1,1 +1,12 @@
 # Tests of common/io.
+
+# --- engineer sim ---
+mrslam_add_test(map_file_test SOURCES map_file_test.cc DEPS mrslam::map_file)
+mrslam_add_test(recording_test SOURCES recording_test.cc DEPS mrslam::recording ZLIB::ZLIB)
+mrslam_add_test(carmen_writer_test SOURCES carmen_writer_test.cc
+  DEPS mrslam::carmen_writer mrslam::carmen)
+# --- end engineer sim ---
+
+# --- engineer lines: CARMEN reader ---
+mrslam_add_test(carmen_reader_test SOURCES carmen_reader_test.cc DEPS mrslam::carmen)
+# --- end engineer lines ---

@@ -1,1 +1,2 @@
 # Tests of common/plot.
+mrslam_add_test(svg_plot_test SOURCES svg_plot_test.cc DEPS mrslam::plot)

@@ -1,1 +1,2 @@
 # Tests of common/pose.
+mrslam_add_test(pose_test SOURCES pose_from_lines_test.cc DEPS mrslam::pose)

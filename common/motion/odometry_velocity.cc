@@ -1,0 +1,92 @@
+#include "common/motion/odometry_velocity.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/check/check.h"
+#include "common/config/options_loader.h"
+#include "common/motion/arc_motion.h"
+
+namespace mrslam {
+namespace {
+
+std::optional<VelocitySample> Fail(Status* why, const std::string& message) {
+  if (why) *why = Status::Error(message);
+  return std::nullopt;
+}
+
+}  // namespace
+
+OdometryVelocity::OdometryVelocity(const OdometryVelocityOptions& options, double wheelbase_m)
+    : options_(options), wheelbase_m_(wheelbase_m) {
+  MRSLAM_CHECK(CheckOptions(options).ok());
+  MRSLAM_CHECK(wheelbase_m > 0.0);
+}
+
+void OdometryVelocity::AddGyro(const YawRateSample& gyro) {
+  if (!std::isfinite(gyro.yaw_rate)) return;
+  if (!gyro_ || gyro.stamp >= gyro_->stamp) gyro_ = gyro;
+}
+
+std::optional<double> OdometryVelocity::GyroRate(Time stamp) const {
+  if (!gyro_) return std::nullopt;
+  const double age = std::abs(SecondsBetween(gyro_->stamp, stamp));
+  if (age > options_.max_gyro_age_s()) return std::nullopt;
+  return gyro_->yaw_rate;
+}
+
+void OdometryVelocity::Reset() {
+  last_stamp_.reset();
+  last_pose_.reset();
+  gyro_.reset();
+}
+
+std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odometry, Status* why) {
+  if (why) *why = Status::Ok();
+  if (last_stamp_ && odometry.stamp <= *last_stamp_) {
+    std::ostringstream os;
+    os << "odometry sample at " << odometry.stamp << " is not newer than the previous one at "
+       << *last_stamp_;
+    return Fail(why, os.str());
+  }
+  const std::optional<Time> previous_stamp = last_stamp_;
+  const std::optional<Pose2D> previous_pose = last_pose_;
+  last_stamp_ = odometry.stamp;
+  last_pose_ = odometry.odom_from_robot;
+  const std::optional<double> gyro = GyroRate(odometry.stamp);
+
+  VelocitySample out;
+  out.stamp = odometry.stamp;
+  out.yaw_from_gyro = gyro.has_value();
+  if (odometry.wheel_speeds && odometry.wheel_speeds->allFinite()) {
+    const Eigen::Vector2d& lr = *odometry.wheel_speeds;
+    out.v_w = {0.5 * (lr.x() + lr.y()), gyro ? *gyro : (lr.y() - lr.x()) / wheelbase_m_};
+    return out;
+  }
+  if (odometry.velocity && odometry.velocity->allFinite()) {
+    out.v_w = {odometry.velocity->x(), gyro ? *gyro : odometry.velocity->y()};
+    return out;
+  }
+  if (!odometry.odom_from_robot) return Fail(why, "odometry sample has no usable field");
+  if (!previous_pose || !previous_stamp) {
+    return Fail(why, "first odometry pose: no increment yet");
+  }
+  const double dt = SecondsBetween(*previous_stamp, odometry.stamp);
+  if (dt > options_.max_interval_s()) {
+    std::ostringstream os;
+    os << "odometry gap of " << dt << " s (over max_interval_s " << options_.max_interval_s()
+       << "): no velocity across it";
+    return Fail(why, os.str());
+  }
+  const Pose2D step = RelativePose(*previous_pose, *odometry.odom_from_robot);
+  // The rotation of the arc: the gyro's when present, else the encoders'.
+  const double phi = gyro ? *gyro * dt : step.theta;
+  const double d = ArcLengthFromIncrement(step.x, step.y, phi);
+  out.v_w = {d / dt, phi / dt};
+  if (options_.increment_stamp() == OdometryVelocityOptions::MIDPOINT) {
+    out.stamp = *previous_stamp + (odometry.stamp - *previous_stamp) / 2;
+  }
+  return out;
+}
+
+}  // namespace mrslam

@@ -1,0 +1,105 @@
+#include "common/slam/data_association.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/geometry/angle.h"
+
+namespace mrslam::slam {
+
+double GaussianLogLikelihood2(const Eigen::Vector2d& nu, const Eigen::Matrix2d& s,
+                              double* mahalanobis2) {
+  const double det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+  if (!(det > 0.0)) {
+    if (mahalanobis2) *mahalanobis2 = std::numeric_limits<double>::infinity();
+    return -std::numeric_limits<double>::infinity();
+  }
+  // S^-1 = [[s11, -s01], [-s10, s00]] / det.
+  const double d2 =
+      (s(1, 1) * nu.x() * nu.x() - (s(0, 1) + s(1, 0)) * nu.x() * nu.y() +
+       s(0, 0) * nu.y() * nu.y()) / det;
+  if (mahalanobis2) *mahalanobis2 = d2;
+  return -0.5 * d2 - std::log(2.0 * kPi) - 0.5 * std::log(det);
+}
+
+void AssociateLines(const std::vector<LineMeasurement>& measurements,
+                    const Pose2D& map_from_robot, const Eigen::Matrix3d& pose_covariance,
+                    const LandmarkStore& store, const std::vector<uint32_t>& candidates,
+                    const AssociationOptions& options, std::vector<LineAssociation>* result) {
+  const size_t n = measurements.size();
+  result->assign(n, LineAssociation());
+  for (LineAssociation& a : *result) {
+    a.nearest_mahalanobis2 = std::numeric_limits<double>::infinity();
+  }
+  // Per candidate: the predicted line and its part of the innovation covariance.
+  struct Predicted {
+    Line2D line;
+    Eigen::Matrix2d hph;  // H_m P H_m^T + H_x Sigma H_x^T
+    Eigen::Matrix2d hm_p_hm;
+    Eigen::Matrix<double, 2, 3> hx;
+  };
+  std::vector<Predicted> predicted(candidates.size());
+  const bool has_pose_term = !pose_covariance.isZero(0.0);
+  for (size_t j = 0; j < candidates.size(); ++j) {
+    const LineLandmark& landmark = store.at(candidates[j]);
+    Predicted& p = predicted[j];
+    p.line = PredictMeasurement(landmark.line, map_from_robot);
+    const Eigen::Matrix2d hm = LandmarkJacobian(landmark.line, map_from_robot);
+    p.hm_p_hm = hm * landmark.covariance * hm.transpose();
+    p.hx = PoseJacobian(landmark.line);
+    p.hph = p.hm_p_hm;
+    if (has_pose_term) p.hph += p.hx * pose_covariance * p.hx.transpose();
+  }
+  // Map-frame end points of the measured segments (for the overlap test).
+  std::vector<Eigen::Vector2d> first(n), last(n);
+  for (size_t i = 0; i < n; ++i) {
+    first[i] = map_from_robot * measurements[i].first_point;
+    last[i] = map_from_robot * measurements[i].last_point;
+  }
+  struct Pair {
+    double score;
+    uint32_t i;
+    uint32_t j;
+  };
+  std::vector<Pair> pairs;
+  for (size_t i = 0; i < n; ++i) {
+    const LineMeasurement& z = measurements[i];
+    for (size_t j = 0; j < candidates.size(); ++j) {
+      const Eigen::Vector2d nu = MeasurementResidual(z, predicted[j].line);
+      const Eigen::Matrix2d s = predicted[j].hph + z.covariance;
+      double d2;
+      const double log_l = GaussianLogLikelihood2(nu, s, &d2);
+      double& nearest = (*result)[i].nearest_mahalanobis2;
+      if (d2 >= options.gate_chi2 && d2 >= nearest) continue;  // cannot matter: skip overlap
+      if (!SegmentsOverlap(store.at(candidates[j]), first[i], last[i], options.overlap_margin)) {
+        continue;
+      }
+      nearest = std::min(nearest, d2);
+      if (d2 < options.gate_chi2) {
+        pairs.push_back({log_l, static_cast<uint32_t>(i), static_cast<uint32_t>(j)});
+      }
+    }
+  }
+  // Most likely pairs first; ties in (measurement, candidate) order: deterministic.
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    if (a.score != b.score) return a.score > b.score;
+    if (a.i != b.i) return a.i < b.i;
+    return a.j < b.j;
+  });
+  std::vector<char> landmark_taken(candidates.size(), 0);
+  for (const Pair& pair : pairs) {
+    LineAssociation& a = (*result)[pair.i];
+    if (a.slot >= 0 || landmark_taken[pair.j]) continue;
+    landmark_taken[pair.j] = 1;
+    const LineMeasurement& z = measurements[pair.i];
+    const Predicted& p = predicted[pair.j];
+    a.slot = candidates[pair.j];
+    a.innovation = MeasurementResidual(z, p.line);
+    a.landmark_and_noise = p.hm_p_hm + z.covariance;
+    a.pose_jacobian = p.hx;
+    a.log_likelihood = GaussianLogLikelihood2(a.innovation, p.hph + z.covariance, &a.mahalanobis2);
+  }
+}
+
+}  // namespace mrslam::slam

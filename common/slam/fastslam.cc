@@ -1,0 +1,486 @@
+#include "common/slam/fastslam.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "common/check/check.h"
+#include "common/config/options_loader.h"
+#include "common/geometry/angle.h"
+#include "common/slam/resampling.h"
+
+namespace mrslam::slam {
+namespace {
+
+double Sigmoid(double log_odds) { return 1.0 / (1.0 + std::exp(-log_odds)); }
+
+// A draw from N(0, cov) (3-d). cov must be symmetric positive definite.
+Eigen::Vector3d SampleGaussian(const Eigen::Matrix3d& cov, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const Eigen::Vector3d e(normal(rng), normal(rng), normal(rng));
+  Eigen::LLT<Eigen::Matrix3d> llt(cov);
+  if (llt.info() != Eigen::Success) {
+    // Not positive definite (round-off): fall back on the diagonal.
+    return cov.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseProduct(e);
+  }
+  return llt.matrixL() * e;
+}
+
+Pose2D AddToPose(const Pose2D& pose, const Eigen::Vector3d& d) {
+  return Pose2D(pose.x + d.x(), pose.y + d.y(), pose.theta + d.z());
+}
+
+}  // namespace
+
+std::unique_ptr<FastSlam> FastSlam::Create(const FastSlamOptions& options,
+                                           const LineMap* known_map, Status* status) {
+  if (Status s = CheckOptions(options); !s.ok()) {
+    *status = s;
+    return nullptr;
+  }
+  if (options.filter() == FastSlamOptions::MCL && known_map == nullptr) {
+    *status = Status::Error("MCL needs a known map");
+    return nullptr;
+  }
+  *status = Status::Ok();
+  return std::unique_ptr<FastSlam>(new FastSlam(options, known_map));
+}
+
+FastSlam::FastSlam(const FastSlamOptions& options, const LineMap* known_map)
+    : options_(options), motion_(options.motion()), rng_(options.seed()) {
+  association_.gate_chi2 = options.association_gate_chi2();
+  association_.overlap_margin = options.overlap_margin_m();
+  pose_options_.sigma_rho = options.line_sigma_rho_m();
+  pose_options_.sigma_theta = DegToRad(options.line_sigma_theta_deg());
+  pose_options_.fuse_prior = true;
+  slam_ = options.filter() != FastSlamOptions::MCL;
+  if (!slam_) {
+    LandmarkStore store(options.grid_cell_m());
+    for (const MapLandmark& m : known_map->landmarks) {
+      LineLandmark landmark;
+      landmark.id = m.id;
+      landmark.line = CanonicalLine(m.line.rho, m.line.theta);
+      landmark.covariance = m.covariance;
+      landmark.first_point = m.first_point;
+      landmark.last_point = m.last_point;
+      landmark.hits = m.hits;
+      landmark.misses = m.misses;
+      store.Add(landmark);
+    }
+    known_map_ = std::move(store);
+  }
+}
+
+void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
+  particles_.clear();
+  particles_.resize(options_.particles());
+  const double sigma_xy = options_.initial_sigma_xy_m();
+  const double sigma_theta = DegToRad(options_.initial_sigma_theta_deg());
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const PathNodePtr root = std::make_shared<PathNode>(stamp, map_from_robot, nullptr);
+  for (Particle& p : particles_) {
+    p.pose = map_from_robot;
+    if (sigma_xy > 0.0 || sigma_theta > 0.0) {
+      p.pose = Pose2D(map_from_robot.x + sigma_xy * normal(rng_),
+                      map_from_robot.y + sigma_xy * normal(rng_),
+                      map_from_robot.theta + sigma_theta * normal(rng_));
+    }
+    p.log_weight = 0.0;
+    p.map = slam_ ? LandmarkStore(options_.grid_cell_m()) : *known_map_;
+    p.node = sigma_xy > 0.0 || sigma_theta > 0.0
+                 ? std::make_shared<PathNode>(stamp, p.pose, nullptr)
+                 : root;
+  }
+  time_ = stamp;
+  delta_ = Pose2D();
+  delta_covariance_.setZero();
+  travelled_ = turned_ = 0.0;
+  first_update_ = true;
+  pending_.clear();
+  best_ = 0;
+  updates_ = resamples_ = 0;
+  initialized_ = true;
+}
+
+void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) {
+  if (!initialized_ || to <= time_) return;
+  const double dt = SecondsBetween(time_, to);
+  // PAPER.md 4: the prediction step at (at least) every Ts with the hold's input. EKF-style
+  // propagation of the shared motion since the last update: P = F P F^T + Q.
+  const Eigen::Matrix3d f = motion_.StateJacobian(delta_, v_w, dt);
+  delta_covariance_ = f * delta_covariance_ * f.transpose() +
+                      motion_.ProcessNoiseCovariance(delta_, v_w, dt, yaw_from_gyro);
+  delta_ = motion_.Predict(delta_, v_w, dt);
+  travelled_ += std::abs(v_w.x()) * dt;
+  turned_ += std::abs(v_w.y()) * dt;
+  time_ = to;
+}
+
+std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) const {
+  const double var_rho = options_.line_sigma_rho_m() * options_.line_sigma_rho_m();
+  const double sigma_theta = DegToRad(options_.line_sigma_theta_deg());
+  Eigen::Matrix2d model_noise = Eigen::Matrix2d::Zero();
+  model_noise(0, 0) = var_rho;
+  model_noise(1, 1) = sigma_theta * sigma_theta;
+  std::vector<LineMeasurement> out;
+  out.reserve(lines.lines.size());
+  for (const LineFeature& f : lines.lines) {
+    LineMeasurement in_laser;
+    in_laser.line = CanonicalLine(f.rho, f.theta);
+    in_laser.covariance = f.covariance + model_noise;
+    in_laser.first_point = f.first_point;
+    in_laser.last_point = f.last_point;
+    if (!std::isfinite(in_laser.line.rho) || !std::isfinite(in_laser.line.theta) ||
+        !in_laser.covariance.allFinite()) {
+      continue;
+    }
+    if (in_laser.length() < options_.min_line_length_m()) continue;
+    out.push_back(TransformMeasurement(lines.robot_from_laser, in_laser));
+  }
+  return out;
+}
+
+Eigen::Matrix3d FastSlam::PriorCovariance(const Pose2D& pose_at_update) const {
+  // delta_covariance_ is in the frame of the pose at the last update: rotate x, y.
+  const double c = std::cos(pose_at_update.theta), s = std::sin(pose_at_update.theta);
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  r(0, 0) = c;
+  r(0, 1) = -s;
+  r(1, 0) = s;
+  r(1, 1) = c;
+  Eigen::Matrix3d cov = r * delta_covariance_ * r.transpose();
+  const double sxy = options_.min_prior_sigma_xy_m();
+  const double sth = DegToRad(options_.min_prior_sigma_theta_deg());
+  cov(0, 0) += sxy * sxy;
+  cov(1, 1) += sxy * sxy;
+  cov(2, 2) += sth * sth;
+  return 0.5 * (cov + cov.transpose());
+}
+
+double FastSlam::VisibleLength(const LineLandmark& landmark, const Pose2D& map_from_laser,
+                               const LaserScan* scan) const {
+  constexpr int kSamples = 12;
+  // Walls seen this close to edge-on give no line.
+  const double kMinIncidenceCos = std::cos(DegToRad(75.0));
+  const Pose2D laser_from_map = map_from_laser.inverse();
+  const double length = (landmark.last_point - landmark.first_point).norm();
+  const Eigen::Vector2d normal = landmark.line.normal();
+  int visible = 0;
+  for (int k = 0; k < kSamples; ++k) {
+    const Eigen::Vector2d p = landmark.first_point + (landmark.last_point - landmark.first_point) *
+                                                         ((k + 0.5) / kSamples);
+    const Eigen::Vector2d q = laser_from_map * p;
+    const double r = q.norm();
+    if (r > options_.view_range_m() || r < 1e-3) continue;
+    if (std::abs(normal.dot(p - map_from_laser.translation())) / r < kMinIncidenceCos) continue;
+    const double bearing = std::atan2(q.y(), q.x());
+    if (scan != nullptr && scan->angle_increment > 0.0 && !scan->ranges.empty()) {
+      const long i = std::lround((bearing - scan->angle_min) / scan->angle_increment);
+      if (i < 0 || i >= static_cast<long>(scan->ranges.size())) continue;
+      const double range = scan->ranges[i];
+      const bool valid = std::isfinite(range) && range >= scan->range_min && range < scan->range_max;
+      if (valid && range < r - options_.occlusion_margin_m()) continue;  // occluded
+    } else if (std::abs(bearing) > kPi / 2.0) {
+      continue;
+    }
+    ++visible;
+  }
+  return length * visible / kSamples;
+}
+
+FastSlam::ParticleOutcome FastSlam::UpdateParticle(
+    const std::vector<LineMeasurement>& measurements, const std::vector<double>& log_floors,
+    const LineScan& lines, const LaserScan* scan, double query_radius,
+    const SharedOffsets& offsets, Particle* particle) {
+  ParticleOutcome outcome;
+  const bool is_fastslam2 = options_.filter() == FastSlamOptions::FASTSLAM2 ||
+                            (options_.filter() == FastSlamOptions::MCL && options_.mcl_line_proposal());
+  const Pose2D prior = particle->pose * delta_;
+  const Eigen::Matrix3d prior_cov = PriorCovariance(particle->pose);
+  LandmarkStore& map = particle->map;
+  map.Query(prior.translation(), prior.translation(), query_radius, &candidates_);
+
+  Pose2D pose;
+  double log_weight = 0.0;
+  if (is_fastslam2) {
+    // Associate against the motion prior (innovations widened by H_x Sigma H_x^T).
+    AssociateLines(measurements, prior, prior_cov, map, candidates_, association_,
+                   &associations_);
+    // Proposal (PAPER.md 4, FastSLAM 2.0 with section 2's PoseEst): the line model is
+    // linear in the pose, z = z(prior) + H_x (x - prior), so fusing the lines with the
+    // motion prior in information form is exact for the given association:
+    //   Sigma_p^-1 = Sigma^-1 + sum H_x^T D_i^-1 H_x,  mu_p = prior + Sigma_p sum H_x^T D_i^-1 nu_i
+    // with D_i = H_m P H_m^T + R. Parallel walls only (a corridor) leave the information
+    // along the corridor to the prior: the proposal widens there instead of collapsing.
+    const Eigen::Matrix3d prior_info = prior_cov.inverse();
+    Eigen::Matrix3d info = prior_info;
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    double quad = 0.0, log_det_d = 0.0;
+    int matched = 0;
+    for (size_t i = 0; i < measurements.size(); ++i) {
+      const LineAssociation& a = associations_[i];
+      if (a.slot < 0) {
+        log_weight += log_floors[i];
+        continue;
+      }
+      ++matched;
+      const Eigen::Matrix2d d_inv = a.landmark_and_noise.inverse();
+      info += a.pose_jacobian.transpose() * d_inv * a.pose_jacobian;
+      b += a.pose_jacobian.transpose() * d_inv * a.innovation;
+      quad += a.innovation.dot(d_inv * a.innovation);
+      log_det_d += std::log(a.landmark_and_noise.determinant());
+    }
+    // z(x) = z(prior) + H_x dx, so the fused correction is dx = Sigma_p H_x^T D^-1 nu.
+    const Eigen::Matrix3d proposal_cov_raw = info.inverse();
+    const Eigen::Matrix3d proposal_cov = 0.5 * (proposal_cov_raw + proposal_cov_raw.transpose());
+    const Eigen::Vector3d shift = proposal_cov * b;
+    Pose2D proposal_mean = AddToPose(prior, shift);
+    Eigen::Matrix3d sample_cov = proposal_cov;
+    if (options_.proposal() == FastSlamOptions::POSE_FROM_LINES && matched > 0) {
+      pairs_.clear();
+      for (size_t i = 0; i < measurements.size(); ++i) {
+        if (associations_[i].slot < 0) continue;
+        pairs_.push_back({measurements[i].line,
+                          map.at(static_cast<uint32_t>(associations_[i].slot)).line});
+      }
+      const PosePrior motion_prior{prior, prior_cov};
+      const std::optional<PoseFromLines> fused =
+          EstimatePoseFromLines(pairs_.data(), pairs_.size(), &motion_prior, pose_options_);
+      if (fused && fused->covariance.allFinite()) {
+        proposal_mean = fused->map_from_robot;
+        sample_cov = 0.5 * (fused->covariance + fused->covariance.transpose());
+      }
+    }
+    pose = AddToPose(proposal_mean, SampleGaussian(sample_cov, rng_));
+    if (matched > 0) {
+      // Importance weight: the marginal likelihood of the matched lines under the motion
+      // prior, N(nu; 0, D + H_x Sigma H_x^T) for the stacked lines, by Woodbury and the
+      // determinant lemma: nu^T S^-1 nu = sum nu_i^T D_i^-1 nu_i - b^T Sigma_p b,
+      // log det S = sum log det D_i + log det Sigma - log det Sigma_p.
+      const double mahalanobis = quad - b.dot(shift);
+      const double log_det_s =
+          log_det_d + std::log(prior_cov.determinant()) - std::log(proposal_cov.determinant());
+      log_weight += -0.5 * mahalanobis - 0.5 * log_det_s - matched * std::log(2.0 * kPi);
+    }
+  } else {
+    // FastSLAM 1.0 / MCL: the pose drawn from the motion model alone.
+    Eigen::Matrix3d cov = delta_covariance_;
+    const double sxy = options_.min_prior_sigma_xy_m();
+    const double sth = DegToRad(options_.min_prior_sigma_theta_deg());
+    cov(0, 0) += sxy * sxy;
+    cov(1, 1) += sxy * sxy;
+    cov(2, 2) += sth * sth;
+    pose = particle->pose * AddToPose(delta_, SampleGaussian(cov, rng_));
+    map.Query(pose.translation(), pose.translation(), query_radius, &candidates_);
+    AssociateLines(measurements, pose, Eigen::Matrix3d::Zero(), map, candidates_, association_,
+                   &associations_);
+    for (size_t i = 0; i < measurements.size(); ++i) {
+      const LineAssociation& a = associations_[i];
+      log_weight += a.slot < 0 ? log_floors[i] : std::max(a.log_likelihood, log_floors[i]);
+    }
+  }
+  particle->log_weight += log_weight;
+  for (const LineAssociation& a : associations_) outcome.matched += a.slot >= 0 ? 1 : 0;
+
+  if (slam_) {
+    // Map update from the drawn pose: EKF updates of the matched landmarks.
+    std::vector<char> matched_slot;
+    for (size_t i = 0; i < measurements.size(); ++i) {
+      const LineAssociation& a = associations_[i];
+      if (a.slot < 0) continue;
+      const uint32_t slot = static_cast<uint32_t>(a.slot);
+      LineLandmark* landmark = map.Mutable(slot);
+      UpdateLandmark(measurements[i], pose, landmark);
+      ++landmark->hits;
+      landmark->existence_log_odds =
+          std::min(options_.max_log_odds(), landmark->existence_log_odds + options_.hit_log_odds());
+      map.Reindex(slot);
+    }
+    // Misses: landmarks that should have been seen and were not (PAPER.md 4: "unstable
+    // features (seen too rarely while in view) are removed").
+    const Pose2D map_from_laser = pose * lines.robot_from_laser;
+    for (uint32_t slot : candidates_) {
+      bool was_matched = false;
+      for (const LineAssociation& a : associations_) was_matched |= a.slot == slot;
+      if (was_matched) continue;
+      const LineLandmark& landmark = map.at(slot);
+      if (VisibleLength(landmark, map_from_laser, scan) < options_.min_visible_length_m()) continue;
+      LineLandmark* mutable_landmark = map.Mutable(slot);
+      ++mutable_landmark->misses;
+      mutable_landmark->existence_log_odds -= options_.miss_log_odds();
+      if (mutable_landmark->existence_log_odds < options_.remove_log_odds()) {
+        map.Remove(slot);
+        ++outcome.removed;
+      }
+    }
+    // New landmarks by the inverse measurement model.
+    for (size_t i = 0; i < measurements.size(); ++i) {
+      const LineAssociation& a = associations_[i];
+      if (a.slot >= 0) continue;
+      if (measurements[i].length() < options_.min_new_landmark_length_m()) continue;
+      if (a.nearest_mahalanobis2 < options_.new_landmark_exclusion_chi2()) continue;
+      map.Add(InitializeLandmark(measurements[i], pose, particle->next_landmark_id++));
+      ++outcome.added;
+    }
+  }
+  particle->pose = pose;
+  particle->node = std::make_shared<PathNode>(lines.stamp, pose, particle->node, offsets);
+  return outcome;
+}
+
+UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
+  UpdateResult result;
+  if (!initialized_) return result;
+  const std::vector<LineMeasurement> measurements = MakeMeasurements(lines);
+  result.lines_used = static_cast<int>(measurements.size());
+  const bool moved = travelled_ >= options_.min_update_translation_m() ||
+                     turned_ >= DegToRad(options_.min_update_rotation_deg());
+  if (!first_update_ && !moved) {
+    pending_.push_back({lines.stamp, delta_});
+    result.landmarks = BestLandmarkCount();
+    return result;
+  }
+  first_update_ = false;
+  result.fused = true;
+  ++updates_;
+
+  // Per-line likelihood floor: the density at the floor's Mahalanobis distance for an
+  // innovation covariance of twice the line's noise (a landmark about as uncertain as
+  // the line itself).
+  std::vector<double> log_floors(measurements.size());
+  double query_radius = options_.view_range_m();
+  for (size_t i = 0; i < measurements.size(); ++i) {
+    const Eigen::Matrix2d s = 2.0 * measurements[i].covariance;
+    log_floors[i] = -0.5 * options_.likelihood_floor_chi2() - std::log(2.0 * kPi) -
+                    0.5 * std::log(s.determinant());
+    query_radius = std::max({query_radius, measurements[i].first_point.norm(),
+                             measurements[i].last_point.norm()});
+  }
+  query_radius += options_.overlap_margin_m();
+
+  const SharedOffsets offsets =
+      pending_.empty() ? nullptr : std::make_shared<const std::vector<StampedOffset>>(pending_);
+  pending_.clear();
+  const int previous_best = best_;
+  for (size_t k = 0; k < particles_.size(); ++k) {
+    const ParticleOutcome outcome =
+        UpdateParticle(measurements, log_floors, lines, scan, query_radius, offsets, &particles_[k]);
+    (void)outcome;
+    if (static_cast<int>(k) == previous_best) {
+      result.matched = outcome.matched;
+      result.new_landmarks = outcome.added;
+      result.removed_landmarks = outcome.removed;
+    }
+  }
+  delta_ = Pose2D();
+  delta_covariance_.setZero();
+  travelled_ = turned_ = 0.0;
+
+  std::vector<double> log_weights(particles_.size());
+  for (size_t k = 0; k < particles_.size(); ++k) log_weights[k] = particles_[k].log_weight;
+  const std::vector<double> weights = NormalizeLogWeights(log_weights);
+  best_ = static_cast<int>(std::max_element(weights.begin(), weights.end()) - weights.begin());
+  result.n_eff = EffectiveSampleSize(weights);
+  // Keep the log weights bounded (only their differences matter).
+  const double max_log = *std::max_element(log_weights.begin(), log_weights.end());
+  for (Particle& p : particles_) {
+    p.log_weight = std::isfinite(max_log) ? p.log_weight - max_log : 0.0;
+  }
+  if (result.n_eff < options_.resample_neff_ratio() * particles_.size()) {
+    Resample(weights);
+    result.resampled = true;
+  }
+  result.landmarks = BestLandmarkCount();
+  return result;
+}
+
+void FastSlam::Resample(const std::vector<double>& weights) {
+  const std::vector<int> parents = LowVarianceResample(weights, rng_);
+  std::vector<Particle> next;
+  next.reserve(particles_.size());
+  int new_best = -1;
+  for (size_t k = 0; k < parents.size(); ++k) {
+    next.push_back(particles_[parents[k]]);  // copies pointers: maps and paths are shared
+    next.back().log_weight = 0.0;
+    if (new_best < 0 && parents[k] == best_) new_best = static_cast<int>(k);
+  }
+  particles_ = std::move(next);
+  best_ = std::max(new_best, 0);
+  ++resamples_;
+}
+
+PoseEstimate FastSlam::Estimate() const {
+  PoseEstimate estimate;
+  estimate.stamp = time_;
+  estimate.n_particles = static_cast<uint32_t>(particles_.size());
+  if (particles_.empty()) return estimate;
+  std::vector<double> log_weights(particles_.size());
+  for (size_t k = 0; k < particles_.size(); ++k) log_weights[k] = particles_[k].log_weight;
+  const std::vector<double> weights = NormalizeLogWeights(log_weights);
+  std::vector<Pose2D> poses(particles_.size());
+  double x = 0, y = 0, c = 0, s = 0;
+  for (size_t k = 0; k < particles_.size(); ++k) {
+    poses[k] = particles_[k].pose * delta_;
+    x += weights[k] * poses[k].x;
+    y += weights[k] * poses[k].y;
+    c += weights[k] * std::cos(poses[k].theta);
+    s += weights[k] * std::sin(poses[k].theta);
+  }
+  const Pose2D mean(x, y, std::atan2(s, c));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (size_t k = 0; k < particles_.size(); ++k) {
+    const Eigen::Vector3d d(poses[k].x - mean.x, poses[k].y - mean.y,
+                            AngleDifference(poses[k].theta, mean.theta));
+    cov += weights[k] * d * d.transpose();
+  }
+  estimate.map_from_robot = mean;
+  // The shared motion since the last update adds its own spread (rotated into the map
+  // frame with the best particle's heading, close enough for a covariance).
+  const double ch = std::cos(particles_[best_].pose.theta);
+  const double sh = std::sin(particles_[best_].pose.theta);
+  Eigen::Matrix3d r;
+  r << ch, -sh, 0, sh, ch, 0, 0, 0, 1;
+  cov += r * delta_covariance_ * r.transpose();
+  estimate.covariance = cov;
+  estimate.n_eff = EffectiveSampleSize(weights);
+  estimate.n_landmarks = BestLandmarkCount();
+  estimate.kind = delta_.x == 0.0 && delta_.y == 0.0 && delta_.theta == 0.0 ? PoseKind::kUpdated
+                                                                             : PoseKind::kPredicted;
+  estimate.status = EstimatorStatus::kOk;
+  return estimate;
+}
+
+std::vector<PathPose> FastSlam::BestPath() const {
+  if (particles_.empty()) return {};
+  std::vector<PathPose> path = ExtractPath(particles_[best_].node, pending_);
+  return path;
+}
+
+uint32_t FastSlam::BestLandmarkCount() const {
+  return particles_.empty() ? 0 : particles_[best_].map.num_alive();
+}
+
+LineMap FastSlam::BestMap() const {
+  LineMap map;
+  map.stamp = time_;
+  map.version = updates_;
+  if (particles_.empty()) return map;
+  for (const LineLandmark& l : particles_[best_].map.AliveLandmarks()) {
+    MapLandmark m;
+    m.id = l.id;
+    m.line = l.line;
+    m.covariance = l.covariance;
+    m.first_point = l.first_point;
+    m.last_point = l.last_point;
+    m.hits = l.hits;
+    m.misses = l.misses;
+    m.existence = Sigmoid(l.existence_log_odds);
+    map.landmarks.push_back(m);
+  }
+  return map;
+}
+
+}  // namespace mrslam::slam

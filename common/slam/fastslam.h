@@ -1,0 +1,165 @@
+#ifndef MRSLAM_COMMON_SLAM_FASTSLAM_H_
+#define MRSLAM_COMMON_SLAM_FASTSLAM_H_
+
+// Multirate asynchronous FastSLAM over line maps (PAPER.md 4, Algorithm 4): FastSLAM 1.0
+// (motion proposal), FastSLAM 2.0 (proposal from the lines fused with the motion prior in
+// information form) and MCL on a fixed known map, one class.
+//
+// Driving it: Initialize once, then, in time order, Predict to every instant the caller
+// wants (every Ts, and to each scan's own stamp) with the input the hold gives for the
+// step, and Update with each scan's lines at that stamp (PAPER.md 4: "predict to the
+// measurement's own sampling time, then update").
+//
+// Prediction. All particles see the same input, so the motion since the last fused scan
+// is integrated once per step for the whole set (its mean through the motion model and its
+// covariance by F P F^T + Q, in the frame of the pose at the last fused scan): a step costs
+// O(1), not O(M), and the discretisation is exactly that of the caller's Ts. Each
+// particle's own draw from that motion happens at the next update: FastSLAM 1.0 and MCL
+// sample it, FastSLAM 2.0 samples the proposal that fuses it with the lines.
+//
+// Update, per particle: predicted lines of the landmarks near the robot (spatial index),
+// maximum-likelihood association with a gate (data_association.h), the pose draw and the
+// importance weight, the landmark EKF updates, new landmarks by the inverse model,
+// misses of landmarks in view and removal of the unstable ones; then normalisation and
+// low-variance resampling when n_eff is low. Maps are shared copy-on-write between
+// particles (landmark_store.h) and paths in a tree (path_tree.h).
+//
+// Deterministic for a given seed and call sequence. No I/O, no clock. Thread-compatible.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/geometry/pose2d.h"
+#include "common/map/line_map.h"
+#include "common/motion/diff_drive_model.h"
+#include "common/pose/pose_from_lines.h"
+#include "common/sensor/pose_estimate.h"
+#include "common/sensor/sensor_data.h"
+#include "common/slam/data_association.h"
+#include "common/slam/fastslam_options.pb.h"
+#include "common/slam/landmark_store.h"
+#include "common/slam/path_tree.h"
+#include "common/status/status.h"
+#include "common/time/time.h"
+
+namespace mrslam::slam {
+
+struct UpdateResult {
+  bool fused = false;       // false: too little motion since the last fused scan
+  bool resampled = false;
+  double n_eff = 0.0;       // before resampling
+  int lines_used = 0;       // measurements after the length filter
+  int matched = 0;          // in the best particle
+  int new_landmarks = 0;    // in the best particle
+  int removed_landmarks = 0;  // in the best particle
+  uint32_t landmarks = 0;   // in the best particle's map after the update
+};
+
+class FastSlam {
+ public:
+  // Validates the options (CheckOptions) and, for MCL, needs `known_map` (copied).
+  static std::unique_ptr<FastSlam> Create(const FastSlamOptions& options,
+                                          const LineMap* known_map, Status* status);
+
+  // Sets every particle to `map_from_robot` at `stamp` (MCL: spread by the initial
+  // sigmas). Must be called first; may be called again to restart.
+  void Initialize(Time stamp, const Pose2D& map_from_robot);
+  bool initialized() const { return initialized_; }
+
+  // Moves the set from the current time to `to` with the input v_w = (v, w) held over the
+  // step. A step that does not advance time is ignored.
+  void Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro = false);
+
+  // Fuses one scan's lines (laser frame, LineScan::robot_from_laser gives the mounting)
+  // at the current time, which should be lines.stamp. `scan`, when given, tells which
+  // landmarks were occluded (for the miss count); without it every landmark within range
+  // and the front half plane counts as in view.
+  UpdateResult Update(const LineScan& lines, const LaserScan* scan = nullptr);
+
+  // Weighted mean and covariance of the set at the current time.
+  PoseEstimate Estimate() const;
+  Time time() const { return time_; }
+
+  // The best particle (highest weight; after resampling, the first child of the best).
+  int best_index() const { return best_; }
+  // Its whole path, one row per Update call (fused or not), oldest first.
+  std::vector<PathPose> BestPath() const;
+  // Its map (live landmarks).
+  LineMap BestMap() const;
+  uint32_t BestLandmarkCount() const;
+
+  // Moves particle i (tests; re-localisation of a kidnapped robot). Its path gets no row.
+  void SetParticlePose(int i, const Pose2D& map_from_robot) { particles_[i].pose = map_from_robot; }
+
+  int num_particles() const { return static_cast<int>(particles_.size()); }
+  const Pose2D& particle_pose(int i) const { return particles_[i].pose; }
+  double particle_log_weight(int i) const { return particles_[i].log_weight; }
+  const LandmarkStore& particle_map(int i) const { return particles_[i].map; }
+  const FastSlamOptions& options() const { return options_; }
+  // The motion since the last fused scan, in the frame of the pose there, and its
+  // covariance.
+  const Pose2D& motion_since_update() const { return delta_; }
+  const Eigen::Matrix3d& motion_covariance() const { return delta_covariance_; }
+  uint64_t updates() const { return updates_; }
+  uint64_t resamples() const { return resamples_; }
+
+ private:
+  struct Particle {
+    Pose2D pose;  // at the last fused scan
+    double log_weight = 0.0;
+    LandmarkStore map;
+    PathNodePtr node;
+    uint64_t next_landmark_id = 1;
+  };
+  struct ParticleOutcome {
+    int matched = 0;
+    int added = 0;
+    int removed = 0;
+  };
+
+  FastSlam(const FastSlamOptions& options, const LineMap* known_map);
+
+  std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines) const;
+  ParticleOutcome UpdateParticle(const std::vector<LineMeasurement>& measurements,
+                                 const std::vector<double>& log_floors, const LineScan& lines,
+                                 const LaserScan* scan, double query_radius,
+                                 const SharedOffsets& offsets, Particle* particle);
+  // Visible length of a landmark's segment from the laser at `map_from_laser`, m.
+  double VisibleLength(const LineLandmark& landmark, const Pose2D& map_from_laser,
+                       const LaserScan* scan) const;
+  Eigen::Matrix3d PriorCovariance(const Pose2D& pose_at_update) const;
+  void Resample(const std::vector<double>& weights);
+
+  FastSlamOptions options_;
+  DiffDriveModel motion_;
+  AssociationOptions association_;
+  PoseFromLinesOptions pose_options_;
+  bool slam_ = true;  // false for MCL: the map is fixed
+  std::optional<LandmarkStore> known_map_;
+  std::mt19937_64 rng_;
+  std::vector<Particle> particles_;
+  bool initialized_ = false;
+  Time time_;
+  Pose2D delta_;
+  Eigen::Matrix3d delta_covariance_ = Eigen::Matrix3d::Zero();
+  double travelled_ = 0.0;  // m since the last fused scan
+  double turned_ = 0.0;     // rad since the last fused scan
+  bool first_update_ = true;
+  std::vector<StampedOffset> pending_;  // scans since the last fused one
+  int best_ = 0;
+  uint64_t updates_ = 0;
+  uint64_t resamples_ = 0;
+  // Scratch reused across particles.
+  std::vector<uint32_t> candidates_;
+  std::vector<LineAssociation> associations_;
+  std::vector<LinePair> pairs_;
+};
+
+}  // namespace mrslam::slam
+
+#endif  // MRSLAM_COMMON_SLAM_FASTSLAM_H_

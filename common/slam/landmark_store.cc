@@ -1,0 +1,113 @@
+#include "common/slam/landmark_store.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/check/check.h"
+
+namespace mrslam::slam {
+
+LandmarkStore::LandmarkStore(double cell_size) : cell_size_(cell_size) {
+  MRSLAM_CHECK(cell_size > 0.0);
+}
+
+template <typename F>
+void LandmarkStore::ForEachCell(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                double margin, F f) const {
+  // Walk the segment in steps of half a cell and visit the cells of the square of side
+  // 2 margin around every step: every cell within `margin` of the segment is visited.
+  const double length = (b - a).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / (0.5 * cell_size_))));
+  const int64_t reach = static_cast<int64_t>(std::ceil(margin / cell_size_));
+  int64_t last_ix = INT64_MIN, last_iy = INT64_MIN;
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / steps);
+    const int64_t ix = static_cast<int64_t>(std::floor(p.x() / cell_size_));
+    const int64_t iy = static_cast<int64_t>(std::floor(p.y() / cell_size_));
+    if (ix == last_ix && iy == last_iy) continue;
+    last_ix = ix;
+    last_iy = iy;
+    for (int64_t dx = -reach; dx <= reach; ++dx) {
+      for (int64_t dy = -reach; dy <= reach; ++dy) f(Key(ix + dx, iy + dy));
+    }
+  }
+}
+
+void LandmarkStore::AddToCell(CellKey key, uint32_t slot) {
+  auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
+                             [](const auto& cell, CellKey k) { return cell.first < k; });
+  if (it == cells_.end() || it->first != key) {
+    it = cells_.insert(it, {key, std::make_shared<Cell>()});
+  }
+  Cell& cell = *it->second;
+  if (std::find(cell.begin(), cell.end(), slot) != cell.end()) return;
+  if (it->second.use_count() > 1) it->second = std::make_shared<Cell>(cell);
+  it->second->push_back(slot);
+}
+
+uint32_t LandmarkStore::Add(const LineLandmark& landmark) {
+  const uint32_t slot = num_slots_;
+  if (slot % kChunkSize == 0) {
+    chunks_.push_back(std::make_shared<Chunk>());
+  } else if (chunks_.back().use_count() > 1) {
+    chunks_.back() = std::make_shared<Chunk>(*chunks_.back());
+  }
+  chunks_.back()->landmarks[slot % kChunkSize] = landmark;
+  chunks_.back()->landmarks[slot % kChunkSize].alive = true;
+  ++num_slots_;
+  ++num_alive_;
+  Reindex(slot);
+  return slot;
+}
+
+LineLandmark* LandmarkStore::Mutable(uint32_t slot) {
+  MRSLAM_CHECK(slot < num_slots_);
+  std::shared_ptr<Chunk>& chunk = chunks_[slot / kChunkSize];
+  if (chunk.use_count() > 1) chunk = std::make_shared<Chunk>(*chunk);
+  return &chunk->landmarks[slot % kChunkSize];
+}
+
+void LandmarkStore::Reindex(uint32_t slot) {
+  const LineLandmark& landmark = at(slot);
+  ForEachCell(landmark.first_point, landmark.last_point, 0.0,
+              [this, slot](CellKey key) { AddToCell(key, slot); });
+}
+
+void LandmarkStore::Remove(uint32_t slot) {
+  LineLandmark* landmark = Mutable(slot);
+  if (!landmark->alive) return;
+  landmark->alive = false;
+  --num_alive_;
+  // Its grid entries stay; queries skip dead slots (slots are never reused).
+}
+
+void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin,
+                          std::vector<uint32_t>* slots) const {
+  slots->clear();
+  ForEachCell(a, b, margin, [&](CellKey key) {
+    auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
+                               [](const auto& cell, CellKey k) { return cell.first < k; });
+    if (it == cells_.end() || it->first != key) return;
+    for (uint32_t slot : *it->second) {
+      if (at(slot).alive) slots->push_back(slot);
+    }
+  });
+  // Slot order (deterministic association), each slot once.
+  std::sort(slots->begin(), slots->end());
+  slots->erase(std::unique(slots->begin(), slots->end()), slots->end());
+}
+
+std::vector<LineLandmark> LandmarkStore::AliveLandmarks() const {
+  std::vector<LineLandmark> out;
+  out.reserve(num_alive_);
+  for (uint32_t slot = 0; slot < num_slots_; ++slot) {
+    if (at(slot).alive) out.push_back(at(slot));
+  }
+  return out;
+}
+
+bool LandmarkStore::SharesChunkWith(const LandmarkStore& other, size_t c) const {
+  return c < chunks_.size() && c < other.chunks_.size() && chunks_[c] == other.chunks_[c];
+}
+
+}  // namespace mrslam::slam

@@ -1,0 +1,95 @@
+#ifndef MRSLAM_COMMON_SLAM_LANDMARK_STORE_H_
+#define MRSLAM_COMMON_SLAM_LANDMARK_STORE_H_
+
+// A particle's map of line landmarks, shared copy-on-write between particles.
+//
+// Landmarks live in fixed-size chunks held by shared pointers; a spatial grid over the
+// landmarks' segments (cells of `cell_size` m, each a shared list of slots) finds the
+// landmarks near a query segment. Copying a store copies two vectors of pointers (one per
+// chunk, one per occupied cell), never a landmark: that is what resampling does. A write
+// copies only the chunk (and the cells) it touches, and only when another store still
+// shares them. So after resampling, M particles with N landmarks hold about
+// N + (changed chunks) landmarks, not M * N.
+//
+// Slots are never reused: a removed landmark stays as a dead slot, so a slot number is a
+// stable handle for the life of the store (ids are assigned by the caller).
+//
+// Thread-compatible: a store may be read by several threads while no thread writes to any
+// store sharing its chunks (the reference counts are atomic; the COW test is not).
+
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/slam/line_landmark.h"
+
+namespace mrslam::slam {
+
+class LandmarkStore {
+ public:
+  static constexpr int kChunkSize = 16;
+
+  // Precondition: cell_size > 0.
+  explicit LandmarkStore(double cell_size = 2.0);
+
+  // Adds a landmark (registered in the grid over its segment) and returns its slot.
+  uint32_t Add(const LineLandmark& landmark);
+
+  // Read access. Precondition: slot < num_slots().
+  const LineLandmark& at(uint32_t slot) const {
+    return chunks_[slot / kChunkSize]->landmarks[slot % kChunkSize];
+  }
+  // Write access: copies the landmark's chunk first if another store shares it. After a
+  // change to the segment, call Reindex(slot). Precondition: slot < num_slots().
+  LineLandmark* Mutable(uint32_t slot);
+  // Registers the landmark's (possibly extended) segment in the grid cells it now covers.
+  void Reindex(uint32_t slot);
+  // Marks the landmark dead; it is skipped by queries and no longer counted.
+  void Remove(uint32_t slot);
+
+  uint32_t num_slots() const { return num_slots_; }
+  uint32_t num_alive() const { return num_alive_; }
+
+  // Appends to `slots` (cleared first) every live landmark registered in a grid cell that
+  // the segment a-b, widened by `margin` (m), touches. Each slot appears once. A superset
+  // of the landmarks near the segment: callers test the geometry themselves.
+  void Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin,
+             std::vector<uint32_t>* slots) const;
+
+  // Every live landmark, in slot order.
+  std::vector<LineLandmark> AliveLandmarks() const;
+
+  // For tests and memory accounting: whether this store and `other` share chunk `c`.
+  bool SharesChunkWith(const LandmarkStore& other, size_t c) const;
+  size_t num_chunks() const { return chunks_.size(); }
+  size_t num_cells() const { return cells_.size(); }
+
+ private:
+  struct Chunk {
+    LineLandmark landmarks[kChunkSize];
+  };
+  using Cell = std::vector<uint32_t>;
+  using CellKey = int64_t;
+
+  CellKey Key(int64_t ix, int64_t iy) const { return (ix << 32) ^ (iy & 0xffffffffLL); }
+  // Calls f(key) for every cell the segment a-b widened by margin touches (a cell may be
+  // visited more than once).
+  template <typename F>
+  void ForEachCell(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin, F f) const;
+  // Adds `slot` to the cell (copying it first if shared); no-op when already there.
+  void AddToCell(CellKey key, uint32_t slot);
+
+  double cell_size_;
+  std::vector<std::shared_ptr<Chunk>> chunks_;
+  // Sorted by key; binary searched.
+  std::vector<std::pair<CellKey, std::shared_ptr<Cell>>> cells_;
+  uint32_t num_slots_ = 0;
+  uint32_t num_alive_ = 0;
+};
+
+}  // namespace mrslam::slam
+
+#endif  // MRSLAM_COMMON_SLAM_LANDMARK_STORE_H_

@@ -1,0 +1,70 @@
+#ifndef MRSLAM_COMMON_SLAM_PATH_TREE_H_
+#define MRSLAM_COMMON_SLAM_PATH_TREE_H_
+
+// Particle paths as a tree of immutable nodes with parent pointers: resampling copies a
+// pointer, so particles that share an ancestor share its whole past, and the best
+// particle's complete trajectory is one walk up the tree at the end of a run. Memory is
+// the number of distinct nodes still reachable (the shared trunk plus the branches of the
+// live particles), not M times the path length.
+//
+// Scans between two filter updates do not get nodes of their own: the motion between
+// updates is preintegrated once for all particles (it is the same for all of them), so
+// those poses are stored once, as a shared list of offsets from the node's parent pose.
+
+#include <memory>
+#include <vector>
+
+#include "common/geometry/pose2d.h"
+#include "common/time/time.h"
+
+namespace mrslam::slam {
+
+struct StampedOffset {
+  Time stamp;
+  Pose2D parent_from_robot;  // pose at `stamp` relative to the parent node's pose
+};
+using SharedOffsets = std::shared_ptr<const std::vector<StampedOffset>>;
+
+class PathNode {
+ public:
+  PathNode(Time stamp, const Pose2D& map_from_robot, std::shared_ptr<const PathNode> parent,
+           SharedOffsets offsets_before = nullptr)
+      : stamp_(stamp),
+        map_from_robot_(map_from_robot),
+        parent_(std::move(parent)),
+        offsets_before_(std::move(offsets_before)) {}
+  // Iterative: a long unshared chain is released without deep recursion.
+  ~PathNode();
+
+  PathNode(const PathNode&) = delete;
+  PathNode& operator=(const PathNode&) = delete;
+
+  Time stamp() const { return stamp_; }
+  const Pose2D& map_from_robot() const { return map_from_robot_; }
+  const std::shared_ptr<const PathNode>& parent() const { return parent_; }
+  // Poses between the parent and this node, relative to the parent's pose (may be null).
+  const SharedOffsets& offsets_before() const { return offsets_before_; }
+
+ private:
+  Time stamp_;
+  Pose2D map_from_robot_;
+  std::shared_ptr<const PathNode> parent_;
+  SharedOffsets offsets_before_;
+};
+
+using PathNodePtr = std::shared_ptr<const PathNode>;
+
+struct PathPose {
+  Time stamp;
+  Pose2D map_from_robot;
+};
+
+// The whole path ending at `leaf`, oldest first, the in-between offsets expanded, then
+// `trailing` (poses after the leaf, relative to the leaf's pose). The root (the node
+// without parent) is the start pose, not a row: it is not listed itself.
+std::vector<PathPose> ExtractPath(const PathNodePtr& leaf,
+                                  const std::vector<StampedOffset>& trailing = {});
+
+}  // namespace mrslam::slam
+
+#endif  // MRSLAM_COMMON_SLAM_PATH_TREE_H_

@@ -1,0 +1,219 @@
+// `mrslam holds --log IN [--period S] [--max-horizon N]`: how well each hold extrapolates
+// the velocities of a real log (the article's Figure 3). Rows `hold i mse_v mse_w` on
+// stdout (DESIGN.md contract), a summary of the log on stderr, and optionally an SVG plot.
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/holds/hold_evaluation.h"
+#include "common/holds/hold_factory.h"
+#include "common/io/carmen_reader.h"
+#include "common/motion/odometry_velocity.h"
+#include "services/cli/commands.h"
+
+namespace mrslam::cli {
+namespace {
+
+struct HoldsArgs {
+  std::string log;
+  double period_s = 0.1;
+  int max_horizon = 5;
+  std::vector<std::string> holds = StandardHoldNames();
+  double max_gap_s = 1.0;
+  std::string svg;
+};
+
+// Keeps the odometry samples at least (1 - jitter) * period apart, so that the
+// velocities come at about the period asked for (the article uses Ts = 100 ms), whatever
+// the logging rate. period 0 keeps every sample.
+constexpr double kPeriodJitter = 0.25;
+
+std::vector<OdometrySample> Decimate(const std::vector<OdometrySample>& in, double period_s) {
+  std::vector<OdometrySample> out;
+  const Duration min_gap = Duration::Seconds((1.0 - kPeriodJitter) * period_s);
+  for (const OdometrySample& s : in) {
+    if (!out.empty() && s.stamp - out.back().stamp < min_gap) continue;
+    if (!out.empty() && s.stamp <= out.back().stamp) continue;
+    out.push_back(s);
+  }
+  return out;
+}
+
+void WriteSvg(const std::string& path, const std::string& title,
+              const std::vector<ExtrapolationError>& rows, const std::vector<std::string>& holds,
+              int max_horizon, double period_s) {
+  const double panel_w = 360, panel_h = 260, left = 70, top = 40, gap = 90;
+  const double width = left + 2 * panel_w + gap + 150, height = top + panel_h + 60;
+  const char* colors[] = {"#000000", "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
+                          "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#17becf"};
+  std::ofstream os(path);
+  os << std::setprecision(4);
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+     << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+     << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">" << title << "</text>\n";
+  for (int c = 0; c < 2; ++c) {
+    double lo = 1e300, hi = 0;
+    for (const ExtrapolationError& r : rows) {
+      if (r.mse(c) > 0) lo = std::min(lo, r.mse(c)), hi = std::max(hi, r.mse(c));
+    }
+    if (hi <= 0) lo = 1e-6, hi = 1;
+    const double l0 = std::floor(std::log10(lo)), l1 = std::ceil(std::log10(hi));
+    const double span = std::max(l1 - l0, 1.0);
+    const double x0 = left + c * (panel_w + gap);
+    auto x_of = [&](int i) {
+      return x0 + (max_horizon == 1 ? 0.5 : (i - 1.0) / (max_horizon - 1.0)) * panel_w;
+    };
+    auto y_of = [&](double v) {
+      return top + panel_h - (std::log10(std::max(v, std::pow(10.0, l0))) - l0) / span * panel_h;
+    };
+    os << "<rect x=\"" << x0 << "\" y=\"" << top << "\" width=\"" << panel_w << "\" height=\""
+       << panel_h << "\" fill=\"none\" stroke=\"#888\"/>\n";
+    for (double e = l0; e <= l1; e += 1) {
+      os << "<line x1=\"" << x0 << "\" x2=\"" << x0 + panel_w << "\" y1=\"" << y_of(std::pow(10, e))
+         << "\" y2=\"" << y_of(std::pow(10, e)) << "\" stroke=\"#eee\"/>\n"
+         << "<text x=\"" << x0 - 5 << "\" y=\"" << y_of(std::pow(10, e)) + 4
+         << "\" text-anchor=\"end\">1e" << e << "</text>\n";
+    }
+    for (int i = 1; i <= max_horizon; ++i) {
+      os << "<text x=\"" << x_of(i) << "\" y=\"" << top + panel_h + 16
+         << "\" text-anchor=\"middle\">" << i << "</text>\n";
+    }
+    os << "<text x=\"" << x0 + panel_w / 2 << "\" y=\"" << top + panel_h + 36
+       << "\" text-anchor=\"middle\">horizon i (periods of " << period_s << " s)</text>\n"
+       << "<text x=\"" << x0 + panel_w / 2 << "\" y=\"" << top - 6 << "\" text-anchor=\"middle\">"
+       << (c == 0 ? "MSE of v (m/s)^2" : "MSE of w (rad/s)^2") << "</text>\n";
+    for (size_t h = 0; h < holds.size(); ++h) {
+      os << "<polyline fill=\"none\" stroke-width=\"2\" stroke=\"" << colors[h % 10]
+         << "\" points=\"";
+      for (const ExtrapolationError& r : rows) {
+        if (r.hold == holds[h]) os << x_of(r.horizon) << "," << y_of(r.mse(c)) << " ";
+      }
+      os << "\"/>\n";
+    }
+  }
+  const double lx = left + 2 * panel_w + gap + 15;
+  for (size_t h = 0; h < holds.size(); ++h) {
+    const double y = top + 10 + 18 * h;
+    os << "<line x1=\"" << lx << "\" x2=\"" << lx + 20 << "\" y1=\"" << y << "\" y2=\"" << y
+       << "\" stroke-width=\"2\" stroke=\"" << colors[h % 10] << "\"/>\n"
+       << "<text x=\"" << lx + 26 << "\" y=\"" << y + 4 << "\">" << holds[h] << "</text>\n";
+  }
+  os << "</svg>\n";
+}
+
+int RunHolds(const HoldsArgs& args) {
+  for (const std::string& name : args.holds) {
+    HoldConfig config;
+    const Status named = ApplyHoldName(name, &config);
+    if (!named.ok()) {
+      std::cerr << "mrslam holds: --holds: " << named.message() << "\n";
+      return 2;
+    }
+  }
+  CarmenLog log;
+  const Status read = ReadCarmenLog(args.log, CarmenReadOptions(), &log);
+  if (!read.ok()) {
+    std::cerr << "mrslam holds: " << read.message() << "\n";
+    return 1;
+  }
+  PrintCarmenSummary(args.log, log, std::cerr);
+  const std::vector<OdometrySample> kept = Decimate(log.odometry, args.period_s);
+
+  // (v, w) from the odometry pose increments, stamped at the middle of each interval;
+  // a gap over --max-gap ends a segment.
+  OdometryVelocityOptions velocity_options;
+  velocity_options.set_max_interval_s(args.max_gap_s);
+  OdometryVelocity velocity(velocity_options, /*wheelbase_m=*/0.5);  // poses only: unused
+  std::vector<ValueSegment> segments(1);
+  uint64_t breaks = 0;
+  std::vector<double> intervals;
+  for (size_t k = 0; k < kept.size(); ++k) {
+    Status why;
+    std::optional<VelocitySample> v = velocity.Add(kept[k], &why);
+    if (k > 0) intervals.push_back(SecondsBetween(kept[k - 1].stamp, kept[k].stamp));
+    if (!v) {
+      if (!segments.back().empty()) {
+        segments.emplace_back();
+        ++breaks;
+      }
+      continue;
+    }
+    segments.back().push_back({v->stamp, v->v_w});
+  }
+  size_t samples = 0;
+  for (const ValueSegment& s : segments) samples += s.size();
+  std::sort(intervals.begin(), intervals.end());
+  const double median = intervals.empty() ? 0.0 : intervals[intervals.size() / 2];
+  std::cerr << "holds: " << log.odometry.size() << " odometry samples, " << kept.size()
+            << " kept at period " << args.period_s << " s (median interval " << median << " s), "
+            << samples << " velocities in " << segments.size() << " segments (" << breaks
+            << " gaps over " << args.max_gap_s << " s)\n";
+
+  Status status;
+  const auto rows = EvaluateExtrapolation(segments, args.holds, args.max_horizon, &status);
+  if (!rows) {
+    std::cerr << "mrslam holds: " << status.message() << "\n";
+    return 1;
+  }
+  std::cout << "# hold i mse_v mse_w   (" << args.log << ", period " << args.period_s
+            << " s; pairs per horizon: ";
+  for (int i = 1; i <= args.max_horizon; ++i)
+    std::cout << (i > 1 ? " " : "") << (*rows)[i - 1].pairs;
+  std::cout << ")\n" << std::setprecision(6);
+  for (const ExtrapolationError& r : *rows) {
+    std::cout << r.hold << " " << r.horizon << " " << r.mse(0) << " " << r.mse(1) << "\n";
+  }
+  if (!args.svg.empty()) {
+    std::string name = args.log.substr(args.log.find_last_of('/') + 1);
+    WriteSvg(args.svg, "Extrapolation error of the holds on " + name, *rows, args.holds,
+             args.max_horizon, args.period_s);
+    std::cerr << "holds: wrote " << args.svg << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command AddHoldsCommand(CLI::App& tool) {
+  auto args = std::make_shared<HoldsArgs>();
+  Command command;
+  command.app = tool.add_subcommand(
+      "holds",
+      "Extrapolation error of every hold on the odometry velocities of a log, i = 1..N "
+      "periods ahead (rows: hold i mse_v mse_w)");
+  command.app->add_option("--log", args->log, "CARMEN log (.clf, .log)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command.app
+      ->add_option("--period", args->period_s,
+                   "odometry period S, s: samples closer than 0.75 S to the previous kept one "
+                   "are skipped (0: keep all)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  command.app->add_option("--max-horizon", args->max_horizon, "largest horizon N, in samples")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  command.app
+      ->add_option("--holds", args->holds,
+                   "holds to compare: zoh, foh, lagrangeN, splineN, bezierN, taylorN")
+      ->delimiter(',')
+      ->capture_default_str();
+  command.app
+      ->add_option("--max-gap", args->max_gap_s,
+                   "an odometry gap longer than this (s) breaks the sequence: holds restart")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  command.app->add_option("--svg", args->svg, "also write a plot of the table to this SVG file");
+  command.run = [args] { return RunHolds(*args); };
+  return command;
+}
+
+}  // namespace mrslam::cli

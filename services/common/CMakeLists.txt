@@ -1,0 +1,8 @@
+# What every service shares: flags and options loading, signals, health publishing.
+mrslam_add_library(service
+  SOURCES
+    service_flags.h service_flags.cc
+    shutdown_signal.h shutdown_signal.cc
+    health_publisher.h health_publisher.cc
+    run_service.h
+  DEPS mrslam::dds mrslam::config mrslam::logging mrslam::health CLI11::CLI11 Threads::Threads)

@@ -1,0 +1,293 @@
+#include "services/estimator/estimator_service.h"
+
+#include <chrono>
+
+#include "common/dds/conversions.h"
+#include "common/eval/trajectory.h"
+
+namespace mrslam {
+namespace {
+
+const char* kOdometry = dds::topics::kOdometry.name;
+const char* kGyro = dds::topics::kGyro.name;
+const char* kLines = dds::topics::kLines.name;
+const char* kClock = dds::topics::kClock.name;
+
+}  // namespace
+
+EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
+                                   const dds::Participant& participant)
+    : options_(options),
+      robot_id_(options.dds().robot_id()),
+      mcl_(options.estimator().fastslam().filter() == slam::FastSlamOptions::MCL),
+      odometry_topic_(participant, dds::topics::kOdometry, options.dds().topic_prefix()),
+      gyro_topic_(participant, dds::topics::kGyro, options.dds().topic_prefix()),
+      lines_topic_(participant, dds::topics::kLines, options.dds().topic_prefix()),
+      clock_topic_(participant, dds::topics::kClock, options.dds().topic_prefix()),
+      map_topic_(participant, dds::topics::kMap, options.dds().topic_prefix()),
+      pose_topic_(participant, dds::topics::kPose, options.dds().topic_prefix()),
+      map_update_topic_(participant, dds::topics::kMapUpdate, options.dds().topic_prefix()),
+      odometry_reader_(participant, odometry_topic_, robot_id_),
+      gyro_reader_(participant, gyro_topic_, robot_id_),
+      lines_reader_(participant, lines_topic_, robot_id_),
+      clock_reader_(participant, clock_topic_, robot_id_),
+      pose_writer_(participant, pose_topic_),
+      map_update_writer_(participant, map_update_topic_),
+      reactor_(participant),
+      health_(participant, options.dds().topic_prefix(), robot_id_, "mrslam-estimator",
+              Duration::Seconds(options.health_period_s())),
+      warnings_(spdlog::default_logger(),
+                std::chrono::milliseconds(
+                    static_cast<int64_t>(options.logging().warn_interval_s() * 1000))) {
+  limits_.max_future = Duration::Seconds(options.max_future_s());
+  limits_.max_age = Duration::Seconds(options.max_age_s());
+  monitor_.AddInput(kOdometry, /*required=*/true);
+  monitor_.AddInput(kGyro, /*required=*/false);
+  monitor_.AddInput(kLines, /*required=*/true);
+  monitor_.AddInput(kClock, /*required=*/false);
+  WatchInput(odometry_reader_, kOdometry);
+  WatchInput(gyro_reader_, kGyro);
+  WatchInput(lines_reader_, kLines);
+  reactor_.OnData(odometry_reader_,
+                  [this](const mrslam_WheelOdometry& m, const dds_sample_info_t&) { OnOdometry(m); });
+  reactor_.OnData(gyro_reader_,
+                  [this](const mrslam_YawRate& m, const dds_sample_info_t&) { OnGyro(m); });
+  reactor_.OnData(lines_reader_,
+                  [this](const mrslam_LineScan& m, const dds_sample_info_t&) { OnLines(m); });
+  reactor_.OnData(clock_reader_,
+                  [this](const mrslam_Clock& m, const dds_sample_info_t&) { OnClock(m); });
+  if (!options.online_trajectory_out().empty()) {
+    online_trajectory_.open(options.online_trajectory_out());
+    if (!online_trajectory_) {
+      throw std::runtime_error(options.online_trajectory_out() + ": cannot write");
+    }
+  }
+  if (mcl_) {
+    map_reader_.emplace(participant, map_topic_, robot_id_);
+    reactor_.OnData(*map_reader_,
+                    [this](const mrslam_LineMap& m, const dds_sample_info_t&) { OnMap(m); });
+    spdlog::info("MCL: waiting for the known map on {}", map_topic_.name());
+  } else {
+    StartEstimator(nullptr);
+  }
+  PublishHealth(true);
+}
+
+EstimatorService::~EstimatorService() = default;
+
+template <typename T>
+void EstimatorService::WatchInput(dds::Reader<T>& reader, const char* topic) {
+  reactor_.OnDeadlineMissed(reader.handle(),
+                            [this, topic](const dds_requested_deadline_missed_status_t& s) {
+                              monitor_.OnDeadlineMissed(topic, s.total_count);
+                              PublishHealth(false);
+                            });
+  reactor_.OnLivelinessChanged(reader.handle(),
+                               [this, topic](const dds_liveliness_changed_status_t& s) {
+                                 monitor_.OnWriterAlive(topic, s.alive_count > 0);
+                                 PublishHealth(false);
+                               });
+  reactor_.OnRequestedIncompatibleQos(
+      reader.handle(), [topic](const dds_requested_incompatible_qos_status_t& s) {
+        spdlog::error("{}: a writer offers incompatible QoS ({})", topic,
+                      dds::QosPolicyName(s.last_policy_id));
+      });
+}
+
+void EstimatorService::StartEstimator(const LineMap* known_map) {
+  Status status;
+  estimator_ = SlamEstimator::Create(options_.estimator(), known_map, &status);
+  if (!estimator_) throw std::runtime_error("estimator: " + status.message());
+  estimator_->SetPoseCallback([this](const PoseEstimate& pose) { OnPose(pose); });
+  estimator_->SetUpdateCallback(
+      [this](const LineScan& scan, const slam::UpdateResult& r) { OnUpdate(scan, r); });
+}
+
+bool EstimatorService::AcceptStamp(const char* topic, Time stamp) {
+  if (data_time_) {
+    const StampVerdict verdict = CheckStamp(stamp, *data_time_, limits_);
+    if (verdict != StampVerdict::kOk) {
+      monitor_.OnDropped(topic);
+      warnings_.Warn(std::string(topic) + "stamp",
+                     std::string(topic) + ": dropped a sample: " + StampVerdictName(verdict));
+      return false;
+    }
+  }
+  if (!estimator_) {  // MCL before its map
+    monitor_.OnDropped(topic);
+    warnings_.Warn("no map", std::string(topic) + ": dropped: no known map yet");
+    return false;
+  }
+  return true;
+}
+
+void EstimatorService::Advance(Time now) {
+  if (data_time_ && now <= *data_time_) return;
+  data_time_ = now;
+  if (estimator_ && options_.time_source() == EstimatorServiceOptions::DATA_CLOCK) {
+    estimator_->AdvanceTo(now);
+  }
+}
+
+void EstimatorService::OnOdometry(const mrslam_WheelOdometry& msg) {
+  OdometrySample sample;
+  Status status = dds::FromIdl(msg, &sample);
+  if (!status.ok()) {
+    monitor_.OnDropped(kOdometry);
+    warnings_.Warn("bad odometry", "dropped odometry: " + status.message());
+    return;
+  }
+  if (!AcceptStamp(kOdometry, sample.stamp)) return;
+  monitor_.OnSample(kOdometry, sample.stamp);
+  status = estimator_->AddOdometry(sample);
+  if (!status.ok()) {
+    monitor_.OnLate(kOdometry);
+    warnings_.Warn("odometry refused", "odometry: " + status.message());
+  }
+}
+
+void EstimatorService::OnGyro(const mrslam_YawRate& msg) {
+  YawRateSample sample;
+  Status status = dds::FromIdl(msg, &sample);
+  if (!status.ok()) {
+    monitor_.OnDropped(kGyro);
+    warnings_.Warn("bad gyro", "dropped gyro: " + status.message());
+    return;
+  }
+  if (!AcceptStamp(kGyro, sample.stamp)) return;
+  monitor_.OnSample(kGyro, sample.stamp);
+  status = estimator_->AddGyro(sample);
+  if (!status.ok()) {
+    monitor_.OnLate(kGyro);
+    warnings_.Warn("gyro refused", "gyro: " + status.message());
+  }
+}
+
+void EstimatorService::OnLines(const mrslam_LineScan& msg) {
+  LineScan lines;
+  Status status = dds::FromIdl(msg, &lines);
+  if (!status.ok()) {
+    monitor_.OnDropped(kLines);
+    warnings_.Warn("bad lines", "dropped lines: " + status.message());
+    return;
+  }
+  if (!AcceptStamp(kLines, lines.stamp)) return;
+  monitor_.OnSample(kLines, lines.stamp);
+  status = estimator_->AddLines(std::move(lines));
+  if (!status.ok()) {
+    monitor_.OnLate(kLines);
+    warnings_.Warn("lines refused", "lines: " + status.message());
+  }
+}
+
+void EstimatorService::OnClock(const mrslam_Clock& msg) {
+  ClockTick tick;
+  if (!dds::FromIdl(msg, &tick).ok()) {
+    monitor_.OnDropped(kClock);
+    return;
+  }
+  monitor_.OnSample(kClock, tick.stamp);
+  Advance(tick.stamp);
+}
+
+void EstimatorService::OnMap(const mrslam_LineMap& msg) {
+  if (estimator_) return;  // MCL keeps the first map it localizes on
+  LineMap map;
+  const Status status = dds::FromIdl(msg, &map);
+  if (!status.ok()) {
+    spdlog::error("mrslam/map: {}", status.message());
+    return;
+  }
+  spdlog::info("MCL: known map version {} with {} landmarks", map.version, map.landmarks.size());
+  StartEstimator(&map);
+}
+
+void EstimatorService::OnPose(const PoseEstimate& pose) {
+  mrslam_PoseEstimate msg;
+  dds::ToIdl(pose, robot_id_, &msg);
+  const Status status = pose_writer_.Write(msg);
+  if (!status.ok()) warnings_.Warn("pose write", status.message());
+  ++poses_published_;
+  last_pose_ = pose;
+  if (pose.kind == PoseKind::kUpdated && online_trajectory_.is_open()) {
+    eval::WriteTrajectory({{pose.stamp, pose.map_from_robot}}, online_trajectory_);
+    online_trajectory_.flush();
+  }
+}
+
+void EstimatorService::OnUpdate(const LineScan& /*scan*/, const slam::UpdateResult& result) {
+  ++updates_;
+  if (mcl_ || !result.fused || updates_ % options_.map_update_every() != 0) return;
+  LineMap map = estimator_->filter().BestMap();
+  map.version = ++map_version_;
+  map.stamp = estimator_->filter().time();
+  mrslam_LineMap msg;
+  dds::ToIdl(map, robot_id_, &landmark_storage_, &msg);
+  const Status status = map_update_writer_.Write(msg);
+  if (!status.ok()) warnings_.Warn("map write", status.message());
+}
+
+void EstimatorService::PublishHealth(bool force) {
+  HealthReport report;
+  report.state = monitor_.State(&report.message);
+  if (estimator_ && estimator_->status() == EstimatorStatus::kDegraded) {
+    report.state = ServiceState::kDegraded;
+    report.message += std::string(report.message.empty() ? "" : "; ") +
+                      "odometry hold past its horizon: pose held";
+  } else if (!estimator_) {
+    report.state = ServiceState::kDegraded;
+    report.message += std::string(report.message.empty() ? "" : "; ") + "waiting for the map";
+  }
+  report.inputs = monitor_.Inputs();
+  if (estimator_) {
+    const auto& stats = estimator_->scheduler().stats();
+    report.metrics = {{"n_eff", last_pose_ ? last_pose_->n_eff : 0.0},
+                      {"particles", static_cast<double>(estimator_->filter().num_particles())},
+                      {"landmarks", static_cast<double>(estimator_->filter().BestLandmarkCount())},
+                      {"predictions", static_cast<double>(stats.predictions)},
+                      {"updates", static_cast<double>(stats.updates)},
+                      {"update_time_ms_p50", update_time_.Percentile(0.5)},
+                      {"poses_published", static_cast<double>(poses_published_)}};
+  }
+  health_.MaybePublish(report, WallClockNow(), force);
+}
+
+void EstimatorService::SpinOnce(Duration timeout) {
+  const auto start = std::chrono::steady_clock::now();
+  reactor_.WaitAndDispatch(timeout);
+  if (options_.time_source() == EstimatorServiceOptions::SYSTEM_CLOCK && estimator_) {
+    const Time now = WallClockNow();
+    data_time_ = now;
+    estimator_->AdvanceTo(now);
+  }
+  update_time_.Add(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  PublishHealth(false);
+}
+
+void EstimatorService::WriteTrajectory() {
+  if (options_.trajectory_out().empty() || !estimator_) return;
+  eval::Trajectory trajectory;
+  for (const slam::PathPose& p : estimator_->filter().BestPath()) {
+    trajectory.push_back({p.stamp, p.map_from_robot});
+  }
+  const Status status = eval::WriteTrajectoryFile(trajectory, options_.trajectory_out());
+  if (!status.ok()) {
+    spdlog::error("{}", status.message());
+    return;
+  }
+  spdlog::info("wrote the best particle's path ({} poses) to {}", trajectory.size(),
+               options_.trajectory_out());
+}
+
+void EstimatorService::Run() {
+  while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(50));
+  if (estimator_) estimator_->Flush();
+  WriteTrajectory();
+  HealthReport report;
+  report.state = ServiceState::kStopping;
+  report.inputs = monitor_.Inputs();
+  health_.MaybePublish(report, WallClockNow(), true);
+}
+
+}  // namespace mrslam

@@ -1,0 +1,91 @@
+#ifndef MRSLAM_SERVICES_ESTIMATOR_ESTIMATOR_SERVICE_H_
+#define MRSLAM_SERVICES_ESTIMATOR_ESTIMATOR_SERVICE_H_
+
+#include <fstream>
+#include <memory>
+#include <optional>
+
+#include "common/dds/participant.h"
+#include "common/dds/reactor.h"
+#include "common/dds/typed_entities.h"
+#include "common/estimator/slam_estimator.h"
+#include "common/health/input_monitor.h"
+#include "common/health/latency_tracker.h"
+#include "common/logging/logging.h"
+#include "services/common/health_publisher.h"
+#include "services/estimator/estimator_service_options.pb.h"
+
+namespace mrslam {
+
+// The multirate estimator on DDS: woken by arrivals on a waitset and by data time (the
+// clock topic, or the system clock), it feeds every valid sample to the SlamEstimator —
+// the same class `mrslam slam` runs offline — and publishes what it produces: a pose at
+// least every Ts (predicted, or updated at a scan's stamp), the best map after updates,
+// and its health (per input: last stamp, deadline misses, late and dropped samples;
+// n_eff, update time). MCL waits for mrslam/map before it starts.
+class EstimatorService {
+ public:
+  EstimatorService(const EstimatorServiceOptions& options, const dds::Participant& participant);
+  ~EstimatorService();
+
+  void Run();
+  void Stop() { reactor_.Stop(); }
+  void SpinOnce(Duration timeout);
+
+  const InputMonitor& inputs() const { return monitor_; }
+  const SlamEstimator* estimator() const { return estimator_.get(); }
+  uint64_t poses_published() const { return poses_published_; }
+
+ private:
+  bool AcceptStamp(const char* topic, Time stamp);
+  void OnOdometry(const mrslam_WheelOdometry& msg);
+  void OnGyro(const mrslam_YawRate& msg);
+  void OnLines(const mrslam_LineScan& msg);
+  void OnClock(const mrslam_Clock& msg);
+  void OnMap(const mrslam_LineMap& msg);
+  void OnPose(const PoseEstimate& pose);
+  void OnUpdate(const LineScan& scan, const slam::UpdateResult& result);
+  void Advance(Time now);
+  void PublishHealth(bool force);
+  void WriteTrajectory();
+  void StartEstimator(const LineMap* known_map);
+  template <typename T>
+  void WatchInput(dds::Reader<T>& reader, const char* topic);
+
+  EstimatorServiceOptions options_;
+  std::string robot_id_;
+  bool mcl_;
+  dds::Topic<mrslam_WheelOdometry> odometry_topic_;
+  dds::Topic<mrslam_YawRate> gyro_topic_;
+  dds::Topic<mrslam_LineScan> lines_topic_;
+  dds::Topic<mrslam_Clock> clock_topic_;
+  dds::Topic<mrslam_LineMap> map_topic_;
+  dds::Topic<mrslam_PoseEstimate> pose_topic_;
+  dds::Topic<mrslam_LineMap> map_update_topic_;
+  dds::Reader<mrslam_WheelOdometry> odometry_reader_;
+  dds::Reader<mrslam_YawRate> gyro_reader_;
+  dds::Reader<mrslam_LineScan> lines_reader_;
+  dds::Reader<mrslam_Clock> clock_reader_;
+  std::optional<dds::Reader<mrslam_LineMap>> map_reader_;
+  dds::Writer<mrslam_PoseEstimate> pose_writer_;
+  dds::Writer<mrslam_LineMap> map_update_writer_;
+  dds::Reactor reactor_;
+  HealthPublisher health_;
+  RateLimitedLog warnings_;
+
+  std::unique_ptr<SlamEstimator> estimator_;
+  InputMonitor monitor_;
+  LatencyTracker update_time_;
+  StampLimits limits_;
+  std::optional<Time> data_time_;
+  std::optional<PoseEstimate> last_pose_;
+  std::ofstream online_trajectory_;
+  uint64_t poses_published_ = 0;
+  uint64_t updates_ = 0;
+  uint64_t map_version_ = 0;
+  std::vector<mrslam_Landmark> landmark_storage_;
+};
+
+}  // namespace mrslam
+
+#endif  // MRSLAM_SERVICES_ESTIMATOR_ESTIMATOR_SERVICE_H_

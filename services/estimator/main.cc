@@ -1,0 +1,19 @@
+// mrslam-estimator: multirate FastSLAM 1.0/2.0 or MCL over DDS (services/estimator/).
+#include "services/common/run_service.h"
+#include "services/estimator/estimator_service.h"
+
+int main(int argc, char** argv) {
+  std::string trajectory;
+  return mrslam::RunService<mrslam::EstimatorService, mrslam::EstimatorServiceOptions>(
+      "mrslam-estimator",
+      "Multirate asynchronous FastSLAM 1.0/2.0 or MCL: odometry, gyro, lines in; pose, map out",
+      argc, argv,
+      [&](CLI::App& app) {
+        app.add_option("--trajectory", trajectory,
+                       "write the best particle's whole path here on shutdown");
+      },
+      [&](mrslam::EstimatorServiceOptions* options) {
+        if (!trajectory.empty()) options->set_trajectory_out(trajectory);
+        return mrslam::Status::Ok();
+      });
+}

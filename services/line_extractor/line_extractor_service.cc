@@ -1,0 +1,96 @@
+#include "services/line_extractor/line_extractor_service.h"
+
+#include <chrono>
+
+#include "common/dds/conversions.h"
+
+namespace mrslam {
+namespace {
+const char* kScanTopic = dds::topics::kScan.name;
+}  // namespace
+
+LineExtractorService::LineExtractorService(const LineExtractorServiceOptions& options,
+                                           const dds::Participant& participant)
+    : options_(options),
+      robot_id_(options.dds().robot_id()),
+      scan_topic_(participant, dds::topics::kScan, options.dds().topic_prefix()),
+      lines_topic_(participant, dds::topics::kLines, options.dds().topic_prefix()),
+      scan_reader_(participant, scan_topic_, robot_id_),
+      lines_writer_(participant, lines_topic_),
+      reactor_(participant),
+      health_(participant, options.dds().topic_prefix(), robot_id_, "mrslam-line-extractor",
+              Duration::Seconds(options.health_period_s())),
+      warnings_(spdlog::default_logger(),
+                std::chrono::milliseconds(
+                    static_cast<int64_t>(options.logging().warn_interval_s() * 1000))),
+      extractor_(options.extraction()) {
+  monitor_.AddInput(kScanTopic, /*required=*/true);
+  reactor_.OnData(scan_reader_, [this](const mrslam_LaserScan& msg, const dds_sample_info_t&) {
+    OnScan(msg);
+  });
+  reactor_.OnDeadlineMissed(scan_reader_.handle(),
+                            [this](const dds_requested_deadline_missed_status_t& s) {
+                              monitor_.OnDeadlineMissed(kScanTopic, s.total_count);
+                              PublishHealth(false);
+                            });
+  reactor_.OnLivelinessChanged(scan_reader_.handle(),
+                               [this](const dds_liveliness_changed_status_t& s) {
+                                 monitor_.OnWriterAlive(kScanTopic, s.alive_count > 0);
+                                 PublishHealth(false);
+                               });
+  reactor_.OnRequestedIncompatibleQos(
+      scan_reader_.handle(), [](const dds_requested_incompatible_qos_status_t& s) {
+        spdlog::error("mrslam/scan: a writer offers incompatible QoS ({})",
+                      dds::QosPolicyName(s.last_policy_id));
+      });
+  PublishHealth(true);
+}
+
+void LineExtractorService::OnScan(const mrslam_LaserScan& msg) {
+  const Status status = dds::FromIdl(msg, &scan_);
+  if (!status.ok()) {
+    monitor_.OnDropped(kScanTopic);
+    warnings_.Warn("bad scan", "dropped a scan: " + status.message());
+    return;
+  }
+  if (scan_.stamp < monitor_.input(kScanTopic).last_stamp) monitor_.OnLate(kScanTopic);
+  monitor_.OnSample(kScanTopic, scan_.stamp);
+
+  const auto start = std::chrono::steady_clock::now();
+  extractor_.Extract(scan_, &lines_);
+  latency_.Add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                   .count());
+  lines_.seq = seq_++;
+  lines_.scan_seq = scan_.seq;
+  mrslam_LineScan out;
+  dds::ToIdl(lines_, robot_id_, &segments_, &out);
+  const Status written = lines_writer_.Write(out);
+  if (!written.ok()) warnings_.Warn("write", written.message());
+  ++scans_processed_;
+}
+
+void LineExtractorService::PublishHealth(bool force) {
+  HealthReport report;
+  report.state = monitor_.State(&report.message);
+  report.inputs = monitor_.Inputs();
+  report.latency_p50_ms = latency_.Percentile(0.5);
+  report.latency_p99_ms = latency_.Percentile(0.99);
+  report.latency_max_ms = latency_.Max();
+  report.metrics = {{"scans_processed", static_cast<double>(scans_processed_)}};
+  health_.MaybePublish(report, WallClockNow(), force);
+}
+
+void LineExtractorService::SpinOnce(Duration timeout) {
+  reactor_.WaitAndDispatch(timeout);
+  PublishHealth(false);
+}
+
+void LineExtractorService::Run() {
+  reactor_.Run(Duration::Milliseconds(100), [this] { PublishHealth(false); });
+  HealthReport report;
+  report.state = ServiceState::kStopping;
+  report.inputs = monitor_.Inputs();
+  health_.MaybePublish(report, WallClockNow(), true);
+}
+
+}  // namespace mrslam

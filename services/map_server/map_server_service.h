@@ -1,0 +1,67 @@
+#ifndef MRSLAM_SERVICES_MAP_SERVER_MAP_SERVER_SERVICE_H_
+#define MRSLAM_SERVICES_MAP_SERVER_MAP_SERVER_SERVICE_H_
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/dds/participant.h"
+#include "common/dds/reactor.h"
+#include "common/dds/typed_entities.h"
+#include "common/health/input_monitor.h"
+#include "common/map/line_map.h"
+#include "services/common/health_publisher.h"
+#include "services/map_server/map_server_options.pb.h"
+
+namespace mrslam {
+
+// Keeps the newest map and publishes it on mrslam/map (reliable, transient local, keep
+// last 1), so a process that joins late gets it at once. MAPPING: takes the estimator's
+// map updates (newer versions only), saves every N versions and on shutdown (atomically:
+// a crash never leaves a half-written map), and reloads the saved map when restarted.
+// LOCALIZATION: serves a map file for MCL. Draws the map (and the poses it heard) as SVG.
+class MapServerService {
+ public:
+  MapServerService(const MapServerOptions& options, const dds::Participant& participant);
+
+  void Run();
+  void Stop() { reactor_.Stop(); }
+  void SpinOnce(Duration timeout);
+
+  const std::optional<LineMap>& map() const { return map_; }
+  uint64_t saves() const { return saves_; }
+
+ private:
+  void OnMapUpdate(const mrslam_LineMap& msg);
+  void OnPose(const mrslam_PoseEstimate& msg);
+  void Publish();
+  void Save();
+  void WriteSvg();
+  void PublishHealth(bool force);
+
+  MapServerOptions options_;
+  std::string robot_id_;
+  dds::Topic<mrslam_LineMap> map_topic_;
+  dds::Topic<mrslam_LineMap> map_update_topic_;
+  dds::Topic<mrslam_PoseEstimate> pose_topic_;
+  dds::Writer<mrslam_LineMap> map_writer_;
+  dds::Reader<mrslam_LineMap> map_update_reader_;
+  dds::Reader<mrslam_PoseEstimate> pose_reader_;
+  dds::Reactor reactor_;
+  HealthPublisher health_;
+  InputMonitor monitor_;
+
+  std::optional<LineMap> map_;
+  std::vector<Eigen::Vector2d> poses_;
+  uint64_t versions_since_save_ = 0;
+  uint64_t versions_since_svg_ = 0;
+  uint64_t saves_ = 0;
+  bool dirty_ = false;
+  std::string last_error_;
+  std::vector<mrslam_Landmark> storage_;
+};
+
+}  // namespace mrslam
+
+#endif  // MRSLAM_SERVICES_MAP_SERVER_MAP_SERVER_SERVICE_H_

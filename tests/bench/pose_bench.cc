@@ -1,0 +1,97 @@
+// LS pose from lines (PAPER.md 2, Algorithm 2) against the Araujo & Aldon 2002 baseline,
+// side by side (issue 3 goal: LS with 4 lines <= 100 ns; the article: LS 3.7x faster).
+//
+//   build-*/bench/pose_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "common/geometry/angle.h"
+#include "common/pose/araujo_pose.h"
+#include "common/pose/pose_from_lines.h"
+
+namespace mrslam {
+namespace {
+
+constexpr int kSets = 256;
+
+// Sets of `n` associated lines of a room-like map (walls at multiples of 90 deg and one
+// free wall), seen from random poses with noise.
+std::vector<std::vector<LinePair>> PairSets(int n) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> rho(0.5, 8.0), xy(-2.0, 2.0), angle(-0.3, 0.3);
+  std::normal_distribution<double> n_rho(0.0, 0.02), n_theta(0.0, 0.01);
+  std::vector<std::vector<LinePair>> sets;
+  for (int s = 0; s < kSets; ++s) {
+    const Pose2D truth(xy(rng), xy(rng), angle(rng));
+    std::vector<LinePair> pairs;
+    for (int k = 0; k < n; ++k) {
+      const Line2D map = CanonicalLine(rho(rng), k * kPi / 2.0 + (k >= 4 ? 0.4 : 0.0));
+      const Line2D d = TransformLine(truth.inverse(), map);
+      pairs.push_back({Line2D{d.rho + n_rho(rng), WrapAngle(d.theta + n_theta(rng))}, map});
+    }
+    sets.push_back(pairs);
+  }
+  return sets;
+}
+
+// The article's LS: a prior is given only to pick each line's representation.
+void BM_LsPoseArticle(benchmark::State& state) {
+  const auto sets = PairSets(static_cast<int>(state.range(0)));
+  PoseFromLinesOptions options;
+  options.fuse_prior = false;
+  const PosePrior prior{Pose2D(), Eigen::Matrix3d::Identity()};
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        EstimatePoseFromLines(sets[i].data(), sets[i].size(), &prior, options));
+    if (++i == sets.size()) i = 0;
+  }
+}
+
+// Without a prior both headings the axes allow are solved.
+void BM_LsPoseNoPrior(benchmark::State& state) {
+  const auto sets = PairSets(static_cast<int>(state.range(0)));
+  const PoseFromLinesOptions options;
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        EstimatePoseFromLines(sets[i].data(), sets[i].size(), nullptr, options));
+    if (++i == sets.size()) i = 0;
+  }
+}
+
+void BM_LsPoseFusedWithPrior(benchmark::State& state) {
+  const auto sets = PairSets(static_cast<int>(state.range(0)));
+  PoseFromLinesOptions options;
+  options.fuse_prior = true;
+  const PosePrior prior{Pose2D(), Eigen::Matrix3d::Identity()};
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        EstimatePoseFromLines(sets[i].data(), sets[i].size(), &prior, options));
+    if (++i == sets.size()) i = 0;
+  }
+}
+
+void BM_Araujo(benchmark::State& state) {
+  const auto sets = PairSets(static_cast<int>(state.range(0)));
+  const PosePrior prior{Pose2D(), Eigen::Matrix3d::Identity()};
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(EstimatePoseAraujo(sets[i].data(), sets[i].size(), &prior));
+    if (++i == sets.size()) i = 0;
+  }
+}
+
+BENCHMARK(BM_LsPoseArticle)->Arg(2)->Arg(4)->Arg(8);
+BENCHMARK(BM_LsPoseNoPrior)->Arg(4);
+BENCHMARK(BM_LsPoseFusedWithPrior)->Arg(4);
+BENCHMARK(BM_Araujo)->Arg(2)->Arg(4)->Arg(8);
+
+}  // namespace
+}  // namespace mrslam
+
+BENCHMARK_MAIN();

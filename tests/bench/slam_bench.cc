@@ -1,0 +1,136 @@
+// Scaling of the FastSLAM update: time per fused scan against the number of particles
+// (FastSLAM 2.0 mapping a room world), and against the map size (MCL on a known map of
+// N walls: with the spatial index the cost stays flat as the map grows).
+
+#include <cmath>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "common/slam/fastslam.h"
+
+namespace mrslam::slam {
+namespace {
+
+struct Wall {
+  Eigen::Vector2d a, b;
+};
+
+// Rooms of 6 x 5 m on a grid, each with a door gap: `n` walls in all (about).
+std::vector<Wall> RoomGrid(int n) {
+  std::vector<Wall> walls;
+  const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(n / 4.0))));
+  for (int i = 0; i < side && static_cast<int>(walls.size()) < n; ++i) {
+    for (int j = 0; j < side && static_cast<int>(walls.size()) < n; ++j) {
+      const double x = 7.0 * i, y = 6.0 * j;
+      walls.push_back({{x, y}, {x + 6, y}});
+      walls.push_back({{x + 6, y}, {x + 6, y + 5}});
+      walls.push_back({{x + 6, y + 5}, {x + 3.5, y + 5}});  // door between 2.5 and 3.5
+      walls.push_back({{x, y + 5}, {x, y}});
+    }
+  }
+  return walls;
+}
+
+LineScan See(const std::vector<Wall>& walls, const Pose2D& pose, Time stamp, double range) {
+  LineScan scan;
+  scan.stamp = stamp;
+  const Pose2D robot_from_map = pose.inverse();
+  for (const Wall& w : walls) {
+    if ((w.a - pose.translation()).norm() > range && (w.b - pose.translation()).norm() > range) {
+      continue;
+    }
+    const Eigen::Vector2d a = robot_from_map * w.a, b = robot_from_map * w.b;
+    const Eigen::Vector2d d = (b - a).normalized();
+    const Eigen::Vector2d nrm(-d.y(), d.x());
+    const Line2D line = CanonicalLine(nrm.dot(a), std::atan2(nrm.y(), nrm.x()));
+    LineFeature f;
+    f.rho = line.rho;
+    f.theta = line.theta;
+    f.covariance << 1e-4, 0.0, 0.0, 1e-5;
+    f.first_point = a;
+    f.last_point = b;
+    scan.lines.push_back(f);
+  }
+  return scan;
+}
+
+LineMap MapOf(const std::vector<Wall>& walls) {
+  LineMap map;
+  uint64_t id = 1;
+  for (const Wall& w : walls) {
+    const Eigen::Vector2d d = (w.b - w.a).normalized();
+    const Eigen::Vector2d nrm(-d.y(), d.x());
+    MapLandmark m;
+    m.id = id++;
+    m.line = CanonicalLine(nrm.dot(w.a), std::atan2(nrm.y(), nrm.x()));
+    m.covariance << 1e-6, 0.0, 0.0, 1e-7;
+    m.first_point = w.a;
+    m.last_point = w.b;
+    map.landmarks.push_back(m);
+  }
+  return map;
+}
+
+// Drives a circle of radius 1.2 m inside the first room (v = 0.48 m/s, w = 0.4 rad/s),
+// fusing a scan every 0.4 s; only the Update is timed.
+void Drive(FastSlam* slam, const std::vector<Wall>& walls, benchmark::State& state) {
+  constexpr double kRadius = 1.2, kSpeed = 0.48, kRate = 0.4, kPeriod = 0.4;
+  auto truth_at = [&](int step) {
+    const double a = kRate * kPeriod * step;
+    return Pose2D(3.0 + kRadius * std::cos(a), 2.5 + kRadius * std::sin(a), a + kPi / 2);
+  };
+  slam->Initialize(Time::FromSeconds(0), truth_at(0));
+  benchmark::DoNotOptimize(slam->Update(See(walls, truth_at(0), Time::FromSeconds(0), 8.0)));
+  int step = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ++step;
+    const Time stamp = Time::FromSeconds(kPeriod * step);
+    for (int k = 1; k <= 4; ++k) {  // Ts = 0.1 s
+      slam->Predict(Time::FromSeconds(kPeriod * (step - 1) + 0.1 * k), Eigen::Vector2d(kSpeed, kRate));
+    }
+    const LineScan scan = See(walls, truth_at(step), stamp, 8.0);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(slam->Update(scan));
+  }
+  state.counters["best_map_landmarks"] = slam->BestLandmarkCount();
+}
+
+void BM_FastSlam2UpdateVsParticles(benchmark::State& state) {
+  FastSlamOptions options;
+  options.set_particles(static_cast<int>(state.range(0)));
+  options.set_min_update_translation_m(0.0);
+  options.set_min_update_rotation_deg(0.0);
+  Status status;
+  auto slam = FastSlam::Create(options, nullptr, &status);
+  const std::vector<Wall> walls = RoomGrid(16);
+  Drive(slam.get(), walls, state);
+  state.counters["particles"] = static_cast<double>(state.range(0));
+  state.counters["us_per_particle"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * state.range(0),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FastSlam2UpdateVsParticles)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_MclUpdateVsMapSize(benchmark::State& state) {
+  FastSlamOptions options;
+  options.set_filter(FastSlamOptions::MCL);
+  options.set_particles(100);
+  options.set_min_update_translation_m(0.0);
+  options.set_min_update_rotation_deg(0.0);
+  const std::vector<Wall> walls = RoomGrid(static_cast<int>(state.range(0)));
+  const LineMap map = MapOf(walls);
+  Status status;
+  auto slam = FastSlam::Create(options, &map, &status);
+  Drive(slam.get(), walls, state);
+  state.counters["landmarks"] = static_cast<double>(walls.size());
+}
+BENCHMARK(BM_MclUpdateVsMapSize)->Arg(100)->Arg(1000)->Arg(10000)->Arg(40000)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace mrslam::slam
+
+BENCHMARK_MAIN();

@@ -1,0 +1,208 @@
+#include "common/slam/fastslam.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "common/config/options_loader.h"
+
+namespace mrslam::slam {
+namespace {
+
+struct Wall {
+  Eigen::Vector2d a, b;
+};
+
+// Lines of the walls as the laser at `map_from_robot` sees them (whole walls, no noise).
+LineScan SeeWalls(const std::vector<Wall>& walls, const Pose2D& map_from_robot, Time stamp) {
+  LineScan scan;
+  scan.stamp = stamp;
+  const Pose2D robot_from_map = map_from_robot.inverse();
+  for (const Wall& w : walls) {
+    const Eigen::Vector2d a = robot_from_map * w.a, b = robot_from_map * w.b;
+    const Eigen::Vector2d d = (b - a).normalized();
+    const Eigen::Vector2d n(-d.y(), d.x());
+    const Line2D line = CanonicalLine(n.dot(a), std::atan2(n.y(), n.x()));
+    LineFeature f;
+    f.rho = line.rho;
+    f.theta = line.theta;
+    f.covariance << 1e-4, 0.0, 0.0, 1e-5;
+    f.first_point = a;
+    f.last_point = b;
+    f.n_points = 50;
+    scan.lines.push_back(f);
+  }
+  return scan;
+}
+
+LineMap MapOf(const std::vector<Wall>& walls) {
+  LineMap map;
+  uint64_t id = 1;
+  for (const Wall& w : walls) {
+    const Eigen::Vector2d d = (w.b - w.a).normalized();
+    const Eigen::Vector2d n(-d.y(), d.x());
+    MapLandmark m;
+    m.id = id++;
+    m.line = CanonicalLine(n.dot(w.a), std::atan2(n.y(), n.x()));
+    m.covariance << 1e-6, 0.0, 0.0, 1e-7;
+    m.first_point = w.a;
+    m.last_point = w.b;
+    map.landmarks.push_back(m);
+  }
+  return map;
+}
+
+const std::vector<Wall> kRoom = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}},
+                                 {{6, 4}, {-4, 4}}, {{-4, 4}, {-4, -3}}};
+const std::vector<Wall> kCorridor = {{{-30, -1}, {30, -1}}, {{-30, 1}, {30, 1}}};
+
+class FastSlamTest : public ::testing::Test {
+ protected:
+  std::unique_ptr<FastSlam> Make(FastSlamOptions::Filter filter, int particles,
+                                 const LineMap* map = nullptr) {
+    options_.set_filter(filter);
+    options_.set_particles(particles);
+    Status status;
+    auto slam = FastSlam::Create(options_, map, &status);
+    EXPECT_TRUE(status.ok()) << status.message();
+    return slam;
+  }
+  FastSlamOptions options_;
+};
+
+TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {
+  for (FastSlamOptions::Filter filter : {FastSlamOptions::MCL}) {
+    for (bool line_proposal : {false, true}) {
+      options_.set_mcl_line_proposal(line_proposal);
+      options_.set_resample_neff_ratio(0.0);
+      const LineMap map = MapOf(kRoom);
+      auto slam = Make(filter, 2, &map);
+      const Pose2D truth(1.0, 0.5, 0.2);
+      slam->Initialize(Time::FromSeconds(0), truth);
+      slam->SetParticlePose(1, Pose2D(1.3, 0.3, 0.25));
+      slam->Update(SeeWalls(kRoom, truth, Time::FromSeconds(0)));
+      EXPECT_GT(slam->particle_log_weight(0), slam->particle_log_weight(1) + 5.0)
+          << "line proposal " << line_proposal;
+      EXPECT_EQ(slam->best_index(), 0);
+    }
+  }
+}
+
+TEST_F(FastSlamTest, SlamParticleMatchingItsMapOutweighsADisplacedOne) {
+  for (FastSlamOptions::Filter filter : {FastSlamOptions::FASTSLAM1, FastSlamOptions::FASTSLAM2}) {
+    options_.set_resample_neff_ratio(0.0);
+    options_.set_min_update_translation_m(0.0);
+    options_.set_min_update_rotation_deg(0.0);
+    auto slam = Make(filter, 2);
+    const Pose2D truth(0.0, 0.0, 0.0);
+    slam->Initialize(Time::FromSeconds(0), truth);
+    slam->Update(SeeWalls(kRoom, truth, Time::FromSeconds(0)));  // both build the same map
+    EXPECT_EQ(slam->particle_map(0).num_alive(), 4u);
+    const Pose2D moved(0.5, 0.0, 0.0);
+    slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.5, 0.0));
+    // Particle 1 believes it is 0.4 m and 3 deg off the motion.
+    slam->SetParticlePose(1, Pose2D(0.4, 0.4, DegToRad(3)));
+    slam->Update(SeeWalls(kRoom, moved, Time::FromSeconds(1)));
+    EXPECT_GT(slam->particle_log_weight(0), slam->particle_log_weight(1) + 3.0)
+        << FastSlamOptions::Filter_Name(filter);
+  }
+}
+
+TEST_F(FastSlamTest, CorridorProposalKeepsThePriorAlongTheCorridor) {
+  // Only two parallel walls: the lines fix y and the heading, not x. FastSLAM 2.0's
+  // proposal (MCL with the line proposal, on the known corridor) must keep the motion
+  // prior's spread along x instead of collapsing it.
+  options_.set_mcl_line_proposal(true);
+  options_.set_resample_neff_ratio(0.0);
+  options_.set_min_update_translation_m(0.0);
+  options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.02);
+  const LineMap map = MapOf(kCorridor);
+  auto slam = Make(FastSlamOptions::MCL, 400, &map);
+  slam->Initialize(Time::FromSeconds(0), Pose2D());
+  for (int i = 1; i <= 10; ++i) {
+    slam->Predict(Time::FromSeconds(0.1 * i), Eigen::Vector2d(1.0, 0.0));
+  }
+  const double prior_sigma_x = std::sqrt(slam->motion_covariance()(0, 0));
+  ASSERT_GT(prior_sigma_x, 0.05);
+  slam->Update(SeeWalls(kCorridor, Pose2D(1.0, 0.0, 0.0), Time::FromSeconds(1)));
+  double mean_x = 0, mean_y = 0;
+  for (int i = 0; i < slam->num_particles(); ++i) {
+    mean_x += slam->particle_pose(i).x / slam->num_particles();
+    mean_y += slam->particle_pose(i).y / slam->num_particles();
+  }
+  double var_x = 0, var_y = 0;
+  for (int i = 0; i < slam->num_particles(); ++i) {
+    var_x += std::pow(slam->particle_pose(i).x - mean_x, 2) / slam->num_particles();
+    var_y += std::pow(slam->particle_pose(i).y - mean_y, 2) / slam->num_particles();
+  }
+  // Spread along x stays that of the prior (sampling error ~ 1/sqrt(2 * 400) = 3.5%).
+  EXPECT_NEAR(std::sqrt(var_x) / prior_sigma_x, 1.0, 0.15);
+  // Across, the walls pin it down far below the prior.
+  EXPECT_LT(std::sqrt(var_y), 0.3 * prior_sigma_x);
+  EXPECT_NEAR(mean_x, 1.0, 0.05);
+}
+
+TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
+  options_.set_min_update_translation_m(0.0);
+  auto slam = Make(FastSlamOptions::FASTSLAM2, 20);
+  slam->Initialize(Time::FromSeconds(0), Pose2D());
+  Pose2D truth;
+  for (int i = 0; i <= 20; ++i) {
+    if (i > 0) {
+      slam->Predict(Time::FromSeconds(i), Eigen::Vector2d(0.1, 0.02));
+      truth = truth * Pose2D(0.1 * (std::sin(0.02) / 0.02), 0.1 * (1 - std::cos(0.02)) / 0.02, 0.02);
+    }
+    const UpdateResult result = slam->Update(SeeWalls(kRoom, truth, Time::FromSeconds(i)));
+    EXPECT_TRUE(result.fused);
+  }
+  EXPECT_EQ(slam->BestLandmarkCount(), 4u);
+  const PoseEstimate estimate = slam->Estimate();
+  EXPECT_NEAR(estimate.map_from_robot.x, truth.x, 0.05);
+  EXPECT_NEAR(estimate.map_from_robot.y, truth.y, 0.05);
+  EXPECT_EQ(slam->BestPath().size(), 21u);
+}
+
+TEST_F(FastSlamTest, SameSeedGivesTheSameRunAndAnotherSeedDoesNot) {
+  auto run = [this](uint64_t seed) {
+    options_.set_seed(seed);
+    options_.set_min_update_translation_m(0.0);
+    auto slam = Make(FastSlamOptions::FASTSLAM1, 30);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    for (int i = 1; i <= 5; ++i) {
+      slam->Predict(Time::FromSeconds(i), Eigen::Vector2d(0.2, 0.0));
+      slam->Update(SeeWalls(kRoom, Pose2D(0.2 * i, 0, 0), Time::FromSeconds(i)));
+    }
+    return slam->BestPath().back().map_from_robot;
+  };
+  const Pose2D a = run(5), b = run(5), c = run(6);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_NE(a.x, c.x);
+}
+
+TEST_F(FastSlamTest, ScansWithoutEnoughMotionGetRowsButNoUpdate) {
+  options_.set_min_update_translation_m(0.5);
+  auto slam = Make(FastSlamOptions::FASTSLAM2, 5);
+  slam->Initialize(Time::FromSeconds(0), Pose2D());
+  EXPECT_TRUE(slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0))).fused);
+  slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.1, 0.0));
+  EXPECT_FALSE(slam->Update(SeeWalls(kRoom, Pose2D(0.1, 0, 0), Time::FromSeconds(1))).fused);
+  const std::vector<PathPose> path = slam->BestPath();
+  ASSERT_EQ(path.size(), 2u);
+  EXPECT_NEAR((path[1].map_from_robot.translation() - path[0].map_from_robot.translation()).norm(), 0.1, 1e-9);
+  EXPECT_EQ(slam->updates(), 1u);
+}
+
+TEST_F(FastSlamTest, RejectsInvalidOptionsAndMclWithoutAMap) {
+  options_.set_particles(0);
+  Status status;
+  EXPECT_EQ(FastSlam::Create(options_, nullptr, &status), nullptr);
+  EXPECT_NE(status.message().find("particles"), std::string::npos) << status.message();
+  options_.set_particles(10);
+  options_.set_filter(FastSlamOptions::MCL);
+  EXPECT_EQ(FastSlam::Create(options_, nullptr, &status), nullptr);
+  EXPECT_FALSE(status.ok());
+}
+
+}  // namespace
+}  // namespace mrslam::slam
