@@ -75,8 +75,12 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
   // keep moving: the pose is held and the status says so.
   if (odometry.status == HoldStatus::kFresh || odometry.status == HoldStatus::kExtrapolated) {
     v_w = odometry.value.head<2>();
-    status_ = odometry.status == HoldStatus::kFresh ? EstimatorStatus::kOk
-                                                     : EstimatorStatus::kExtrapolating;
+    // Between two samples on time every hold extrapolates a little: that is the normal
+    // state. "Extrapolating" means the odometry is late, older than odometry_late_s.
+    const Hold& hold = scheduler_->hold(odometry_stream_);
+    const bool late =
+        !hold.empty() && to - hold.newest_stamp() > Duration::Seconds(options_.odometry_late_s());
+    status_ = late ? EstimatorStatus::kExtrapolating : EstimatorStatus::kOk;
     if (options_.use_gyro() &&
         (gyro.status == HoldStatus::kFresh || gyro.status == HoldStatus::kExtrapolated)) {
       v_w.y() = gyro.value(0);

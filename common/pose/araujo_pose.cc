@@ -31,7 +31,8 @@ int RealQuarticRoots(double c3, double c2, double c1, double c0, double roots[4]
   return count;
 }
 
-std::optional<Pose2D> EstimatePoseAraujo(const LinePair* pairs, size_t n, const PosePrior* prior) {
+std::optional<Pose2D> EstimatePoseAraujo(const LinePair* pairs, size_t n, const PosePrior* prior,
+                                         bool prefer_reference_heading) {
   if (n == 0) return std::nullopt;
   const double reference = prior ? prior->map_from_robot.theta : AxialHeading(pairs, n);
 
@@ -109,7 +110,7 @@ std::optional<Pose2D> EstimatePoseAraujo(const LinePair* pairs, size_t n, const 
     if (!(norm > 0.0) || !std::isfinite(norm)) return;
     const Eigen::Vector2d q = q_in / norm;  // on the circle up to the root's rounding
     const double cost = q.dot(q_mat * q) - 2.0 * g.dot(q);
-    const bool consistent = q.dot(q_reference) >= 0.0;
+    const bool consistent = !prefer_reference_heading || q.dot(q_reference) >= 0.0;
     if ((consistent && !best_consistent) || (consistent == best_consistent && cost < best_cost)) {
       best_consistent = consistent;
       best_cost = cost;

@@ -27,12 +27,19 @@ namespace mrslam {
 
 // map_from_robot, or nullopt when the lines do not fix the position (all parallel) or
 // no root is real. Representations are aligned against the prior heading when given
-// (only its heading is used), else as in EstimatePoseFromLines.
-std::optional<Pose2D> EstimatePoseAraujo(const LinePair* pairs, size_t n, const PosePrior* prior);
+// (only its heading is used), else as in EstimatePoseFromLines. The index cannot tell a
+// heading from the one turned by pi when there are only two lines (both fit exactly);
+// with `prefer_reference_heading` the root within pi/2 of the aligned heading wins,
+// without it the lowest index alone decides (the plain method, which then picks the
+// mirror solution about half the time).
+std::optional<Pose2D> EstimatePoseAraujo(const LinePair* pairs, size_t n, const PosePrior* prior,
+                                         bool prefer_reference_heading = true);
 
 inline std::optional<Pose2D> EstimatePoseAraujo(const std::vector<LinePair>& pairs,
-                                                const std::optional<PosePrior>& prior) {
-  return EstimatePoseAraujo(pairs.data(), pairs.size(), prior ? &*prior : nullptr);
+                                                const std::optional<PosePrior>& prior,
+                                                bool prefer_reference_heading = true) {
+  return EstimatePoseAraujo(pairs.data(), pairs.size(), prior ? &*prior : nullptr,
+                            prefer_reference_heading);
 }
 
 // Real roots of x^4 + c3 x^3 + c2 x^2 + c1 x + c0: the real parts of the companion

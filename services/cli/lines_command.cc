@@ -322,9 +322,9 @@ void RunFigure1(const ArticleArgs& args, std::ostream& os) {
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
          "fill=\"white\"/>\n";
   svg << "<text x=\"" << margin
-      << "\" y=\"18\">Figure 1: single (red) vs multiple (blue) line "
-         "fit, sigma_r = "
-      << sigma_r << " m; truth grey</text>\n";
+      << "\" y=\"18\">Figure 1: single (red) vs multiple (blue) line fit, sigma_r = "
+      << static_cast<int>(std::lround(sigma_r * 100))
+      << " cm; truth grey; line and corner errors drawn 10x</text>\n";
   for (const Wall& w : room) {
     svg << "<line x1=\"" << sx(w.a) << "\" y1=\"" << sy(w.a) << "\" x2=\"" << sx(w.b) << "\" y2=\""
         << sy(w.b) << "\" stroke=\"#bbbbbb\" stroke-width=\"6\"/>\n";
@@ -333,18 +333,35 @@ void RunFigure1(const ArticleArgs& args, std::ostream& os) {
     const Eigen::Vector2d p = map_from_laser * p_laser;
     svg << "<circle cx=\"" << sx(p) << "\" cy=\"" << sy(p) << "\" r=\"1.2\" fill=\"#444\"/>\n";
   }
+  // Errors are drawn magnified, so that a fraction of a degree shows: each line as its
+  // wall moved by kMagnify times its (rho, theta) error, each corner likewise.
+  constexpr double kMagnify = 10.0;
   const char* colors[2] = {"#d62728", "#1f77b4"};
   for (int k = 0; k < 2; ++k) {
     for (const LineFeature& l : out[k].lines) {
-      const Eigen::Vector2d a = map_from_laser * l.first_point, b = map_from_laser * l.last_point;
+      const int j = Associate(l, walls, map_from_laser);
+      if (j < 0) continue;
+      const Line2D in_map = TransformLine(map_from_laser, {l.rho, l.theta});
+      const Eigen::Vector2d r = LineResidual(in_map, walls[j]);
+      const Line2D drawn{walls[j].rho + kMagnify * r.x(), walls[j].theta + kMagnify * r.y()};
+      const Eigen::Vector2d n = drawn.normal();
+      auto project = [&](const Eigen::Vector2d& p) { return p - (n.dot(p) - drawn.rho) * n; };
+      const Eigen::Vector2d a = project(map_from_laser * l.first_point);
+      const Eigen::Vector2d b = project(map_from_laser * l.last_point);
       svg << "<line x1=\"" << sx(a) << "\" y1=\"" << sy(a) << "\" x2=\"" << sx(b) << "\" y2=\""
           << sy(b) << "\" stroke=\"" << colors[k] << "\" stroke-width=\"1.5\"/>\n";
     }
     const std::vector<Corner>& corners = k == 0 ? single_corners : multiple.corners();
     for (const Corner& c : corners) {
       const Eigen::Vector2d p = map_from_laser * c.point;
-      svg << "<circle cx=\"" << sx(p) << "\" cy=\"" << sy(p) << "\" r=\"" << (k == 0 ? 5 : 3)
-          << "\" fill=\"none\" stroke=\"" << colors[k] << "\" stroke-width=\"1.5\"/>\n";
+      const Eigen::Vector2d* nearest = &true_corners[0];
+      for (const Eigen::Vector2d& t : true_corners) {
+        if ((p - t).norm() < (p - *nearest).norm()) nearest = &t;
+      }
+      const Eigen::Vector2d drawn = *nearest + kMagnify * (p - *nearest);
+      svg << "<circle cx=\"" << sx(drawn) << "\" cy=\"" << sy(drawn) << "\" r=\""
+          << (k == 0 ? 5 : 3) << "\" fill=\"none\" stroke=\"" << colors[k]
+          << "\" stroke-width=\"1.5\"/>\n";
     }
   }
   const Eigen::Vector2d laser = map_from_laser.translation();
@@ -361,12 +378,13 @@ void RunFigure1(const ArticleArgs& args, std::ostream& os) {
 
 // Table 1: a corridor network; LS and Araujo on the same associations.
 void RunTable1(const ArticleArgs& args, std::ostream& os) {
-  // A 30 m x 2 m corridor along x with two doors and, at x = 20..22, a 20 m corridor
-  // going up; the robot drives along the first and up the second.
-  const std::vector<Wall> walls = {{{0, 0}, {8, 0}},     {{9, 0}, {30, 0}},   {{0, 2}, {12, 2}},
-                                   {{13.5, 2}, {20, 2}}, {{22, 2}, {30, 2}},  {{0, 0}, {0, 2}},
-                                   {{30, 0}, {30, 2}},   {{20, 2}, {20, 22}}, {{22, 2}, {22, 22}},
-                                   {{20, 22}, {22, 22}}};
+  // A 60 m x 2 m corridor along x with two doors and, at x = 40..42, a 20 m corridor
+  // going up; the robot drives along the first and up the second. The laser sees 30 m
+  // (the extractor's max_range): the far end wall is often out of reach.
+  const std::vector<Wall> walls = {{{0, 0}, {8, 0}},     {{9, 0}, {60, 0}},   {{0, 2}, {12, 2}},
+                                   {{13.5, 2}, {40, 2}}, {{42, 2}, {60, 2}},  {{0, 0}, {0, 2}},
+                                   {{60, 0}, {60, 2}},   {{40, 2}, {40, 22}}, {{42, 2}, {42, 22}},
+                                   {{40, 22}, {42, 22}}};
   std::vector<Line2D> map_lines;
   for (const Wall& w : walls) map_lines.push_back(w.line());
   std::mt19937 rng(args.seed);
@@ -383,17 +401,17 @@ void RunTable1(const ArticleArgs& args, std::ostream& os) {
     double xy = 0.0, h = 0.0;
     int n = 0, failed = 0;
   };
-  Acc ls[kThresholds], araujo[kThresholds];
+  Acc ls[kThresholds], araujo[kThresholds], plain[kThresholds];
   int singular = 0, too_few = 0;
   double ls_ns = 0.0, araujo_ns = 0.0;
   long timed_calls = 0;
   std::vector<LinePair> pairs;
   for (int k = 0; k < args.poses; ++k) {
-    // A pose along the path: the first corridor (y ~ 1) then the second (x ~ 21).
+    // A pose along the path: the first corridor (y ~ 1) then the second (x ~ 41).
     const double s = along(rng);
     Pose2D truth =
-        s < 0.5 ? Pose2D(1.0 + 40.0 * s, 1.0 + lateral(rng) * 0.8, turn(rng))
-                : Pose2D(21.0 + lateral(rng) * 0.8, 1.0 + 40.0 * (s - 0.5), kPi / 2.0 + turn(rng));
+        s < 0.5 ? Pose2D(1.0 + 80.0 * s, 1.0 + lateral(rng) * 0.8, turn(rng))
+                : Pose2D(41.0 + lateral(rng) * 0.8, 1.0 + 40.0 * (s - 0.5), kPi / 2.0 + turn(rng));
     const LaserScan scan = SimulateScan(walls, truth, 0.01, &rng);
     extractor.Extract(scan, &out);
     const Pose2D prior(truth.x + prior_xy(rng), truth.y + prior_xy(rng),
@@ -425,6 +443,8 @@ void RunTable1(const ArticleArgs& args, std::ostream& os) {
     }
     const std::optional<Pose2D> ar_pose =
         EstimatePoseAraujo(pairs.data(), pairs.size(), &pose_prior);
+    const std::optional<Pose2D> plain_pose =
+        EstimatePoseAraujo(pairs.data(), pairs.size(), &pose_prior, false);
     // Time per call, side by side on the same pairs.
     constexpr int kRepeats = 20;
     auto t0 = std::chrono::steady_clock::now();
@@ -450,22 +470,26 @@ void RunTable1(const ArticleArgs& args, std::ostream& os) {
       ls[t].xy += ls_xy;
       ls[t].h += ls_h;
       ++ls[t].n;
-      if (!ar_pose) {
-        ++araujo[t].failed;
-        continue;
-      }
-      araujo[t].xy += (ar_pose->translation() - truth.translation()).squaredNorm();
-      araujo[t].h += std::pow(AngleDifference(ar_pose->theta, truth.theta), 2);
-      ++araujo[t].n;
+      auto add = [&](const std::optional<Pose2D>& pose, Acc* acc) {
+        if (!pose) {
+          ++acc->failed;
+          return;
+        }
+        acc->xy += (pose->translation() - truth.translation()).squaredNorm();
+        acc->h += std::pow(AngleDifference(pose->theta, truth.theta), 2);
+        ++acc->n;
+      };
+      add(ar_pose, &araujo[t]);
+      add(plain_pose, &plain[t]);
     }
   }
   os << "# Table 1: simulated corridors, " << args.poses << " poses (" << too_few
      << " with fewer than 2 distinct associated map lines, " << singular
      << " with all lines parallel: not considered), sigma_r 0.01 m, seed " << args.seed << "\n";
-  os << "metric      method  N_l>=2      N_l>=3      N_l>=4\n";
+  os << "metric      method   N_l>=2      N_l>=3      N_l>=4\n";
   auto row = [&](const char* metric, const char* method, const Acc* acc, bool heading) {
     char buffer[200];
-    int n = std::snprintf(buffer, sizeof(buffer), "%-10s  %-6s", metric, method);
+    int n = std::snprintf(buffer, sizeof(buffer), "%-10s  %-7s", metric, method);
     for (int t = 0; t < kThresholds; ++t) {
       const double v = acc[t].n > 0 ? (heading ? acc[t].h : acc[t].xy) / acc[t].n : NAN;
       n += std::snprintf(buffer + n, sizeof(buffer) - n, "  %10.3e", v);
@@ -474,10 +498,13 @@ void RunTable1(const ArticleArgs& args, std::ostream& os) {
   };
   row("MSE_xy", "LS", ls, false);
   row("MSE_xy", "Araujo", araujo, false);
+  row("MSE_xy", "Araujo*", plain, false);
   row("MSE_h", "LS", ls, true);
   row("MSE_h", "Araujo", araujo, true);
-  os << "poses       both    " << ls[0].n << "  " << ls[1].n << "  " << ls[2].n
+  row("MSE_h", "Araujo*", plain, true);
+  os << "poses       all      " << ls[0].n << "  " << ls[1].n << "  " << ls[2].n
      << "  (Araujo no solution: " << araujo[0].failed << ")\n";
+  os << "Araujo*: the plain index, no heading check (two lines fit a mirror pose exactly)\n";
   const double ls_per = ls_ns / std::max(1L, timed_calls);
   const double ar_per = araujo_ns / std::max(1L, timed_calls);
   char timing[200];

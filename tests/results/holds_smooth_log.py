@@ -1,4 +1,8 @@
-# Smooth synthetic odometry (exact stamps every 0.1 s) to check the holds on clean data.
+# Smooth synthetic odometry (exact stamps every 0.1 s, 600 s) as a CARMEN ODOM log, to
+# check the holds on clean data (see the README's holds results):
+#   python3 tests/results/holds_smooth_log.py [POSITION_NOISE_M] > /tmp/smooth.clf
+#   mrslam holds --log /tmp/smooth.clf --max-horizon 5
+# POSITION_NOISE_M (default 0): standard deviation of a Gaussian noise added to x and y.
 import math, sys
 noise = float(sys.argv[1]) if len(sys.argv) > 1 else 0.0
 import random

@@ -74,6 +74,10 @@ TEST(HoldFactoryTest, OutOfRangeOptionsNameTheField) {
   options.set_max_horizon_s(0.0);
   EXPECT_FALSE(MakeHold(options, 2, &status).has_value());
   EXPECT_NE(status.message().find("max_horizon_s"), std::string::npos) << status.message();
+  options.set_max_horizon_s(1e7);  // would overflow the nanosecond Duration
+  EXPECT_FALSE(MakeHold(options, 2, &status).has_value());
+  EXPECT_NE(status.message().find("above the maximum"), std::string::npos) << status.message();
+  options.set_max_horizon_s(0.5);
   EXPECT_FALSE(MakeHold(HoldOptions(), 0, &status).has_value());
 }
 

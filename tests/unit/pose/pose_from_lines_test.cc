@@ -193,6 +193,32 @@ TEST_F(AraujoPoseTest, RecoversTheExactPoseFromNoiselessLines) {
   }
 }
 
+TEST_F(AraujoPoseTest, WithTwoLinesThePlainIndexCannotTellTheMirrorPose) {
+  // Two lines: the pose turned by pi (with its own position) makes the index zero too.
+  // The plain method picks it for some cases; the heading check never does.
+  int mirrored = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Pose2D truth = RandomPose();
+    const auto pairs = SeeLines(RandomLines(2), truth);
+    if (EstimatePoseFromLines(pairs, std::nullopt, options_)->position_rank < 2) continue;
+    const PosePrior prior{truth, Eigen::Matrix3d::Identity()};
+    const auto plain = EstimatePoseAraujo(pairs, prior, /*prefer_reference_heading=*/false);
+    ASSERT_TRUE(plain.has_value());
+    if (std::abs(AngleDifference(plain->theta, truth.theta)) < 1e-6) continue;
+    ++mirrored;
+    EXPECT_NEAR(std::abs(AngleDifference(plain->theta, truth.theta)), kPi, kAraujoTolerance);
+    // Its Cartesian projection residuals vanish as well: a genuine ambiguity of the index.
+    for (const LinePair& pair : pairs) {
+      const Eigen::Vector2d foot_map = pair.map.rho * pair.map.normal();
+      const Eigen::Vector2d predicted =
+          pair.detected.rho * (Pose2D(0, 0, plain->theta) * pair.detected.normal()) +
+          pair.map.normal() * pair.map.normal().dot(plain->translation());
+      EXPECT_LT((foot_map - predicted).norm(), 1e-6);
+    }
+  }
+  EXPECT_GT(mirrored, 0);
+}
+
 TEST_F(AraujoPoseTest, FailsForParallelLines) {
   EXPECT_FALSE(EstimatePoseAraujo(SeeLines(corridor_, Pose2D(1.0, 0.2, 0.1)), std::nullopt));
   EXPECT_FALSE(EstimatePoseAraujo({}, std::nullopt));
