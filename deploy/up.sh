@@ -64,7 +64,7 @@ sleep 1
 
 echo "up.sh: simulated wheelchair, scenario $scenario, rate ${rate}x"
 "$bin/mrslam-acquisition" "${common[@]}" --config deploy/config/acquisition.pbtxt sim \
-  --rate "$rate" --set "scenario=\"$scenario\"" --set "truth_out=\"$out/truth.txt\"" \
+  --rate "$rate" --set min_scan_readers=2 --set "scenario=\"$scenario\"" --set "truth_out=\"$out/truth.txt\"" \
   2>&1 | tee "$out/logs/mrslam-acquisition.log" | grep -E "simulated|end of the source|error" || true
 
 echo "up.sh: end of the run; stopping the services"

@@ -30,6 +30,21 @@ Line2D FitLineFromMoments(const SegmentMoments& m) {
   return CanonicalLine(m.xm * std::cos(theta) + m.ym * std::sin(theta), theta);
 }
 
+void FitNormalFromMoments(const SegmentMoments& m, Eigen::Vector2d* normal, double* offset) {
+  // theta = 1/2 atan2(-2 Sxy, Syy - Sxx) lies in (-pi/2, pi/2]: cos(theta) >= 0 and
+  // sin(theta) has the sign of sin(2 theta). Half-angle formulas from cos(2 theta).
+  const double a = m.syy - m.sxx, b = -2.0 * m.sxy;
+  const double r = std::sqrt(a * a + b * b);
+  if (r == 0.0) {
+    *normal = {1.0, 0.0};  // atan2(0, 0) = 0, as FitLineFromMoments
+  } else {
+    const double c2 = a / r;
+    *normal = {std::sqrt(std::max(0.0, 0.5 * (1.0 + c2))),
+               std::copysign(std::sqrt(std::max(0.0, 0.5 * (1.0 - c2))), b)};
+  }
+  *offset = normal->x() * m.xm + normal->y() * m.ym;
+}
+
 namespace {
 double HalfEigenGap(const SegmentMoments& m) { return std::hypot(0.5 * (m.sxx - m.syy), m.sxy); }
 }  // namespace
@@ -62,8 +77,9 @@ void SetSegmentLine(const Line2D& line, const Eigen::Matrix2d& cov, SegmentFit* 
   fit->line.rho = line.rho;
   fit->line.theta = line.theta;
   fit->line.covariance = cov;
-  fit->line.first_point = ProjectOntoLine(line, fit->first_raw);
-  fit->line.last_point = ProjectOntoLine(line, fit->last_raw);
+  const Eigen::Vector2d normal = line.normal();
+  fit->line.first_point = fit->first_raw - (normal.dot(fit->first_raw) - line.rho) * normal;
+  fit->line.last_point = fit->last_raw - (normal.dot(fit->last_raw) - line.rho) * normal;
   fit->line.n_points = static_cast<uint32_t>(fit->moments.n);
 }
 

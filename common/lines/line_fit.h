@@ -29,6 +29,11 @@ SegmentMoments ComputeMoments(const Eigen::Vector2d* points, size_t n);
 // step 5). Returned in canonical form (rho >= 0).
 Line2D FitLineFromMoments(const SegmentMoments& m);
 
+// The same line as FitLineFromMoments, as a unit normal and signed offset
+// (normal . p = offset), from square roots only: no atan2, sin or cos. For distance tests
+// (split & merge) where the (rho, theta) form is not needed.
+void FitNormalFromMoments(const SegmentMoments& m, Eigen::Vector2d* normal, double* offset);
+
 // Sum of squared point distances to the best line (the smaller scatter eigenvalue), m^2.
 double ResidualSumOfSquares(const SegmentMoments& m);
 // The larger scatter eigenvalue: the spread along the line, m^2.

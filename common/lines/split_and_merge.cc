@@ -10,10 +10,12 @@ namespace mrslam {
 double MaxDistanceFromFit(const Eigen::Vector2d* points, IndexRange range) {
   const Eigen::Vector2d* p = points + range.begin;
   const size_t n = static_cast<size_t>(range.size());
-  const Line2D line = FitLineFromMoments(ComputeMoments(p, n));
+  Eigen::Vector2d normal;
+  double offset;
+  FitNormalFromMoments(ComputeMoments(p, n), &normal, &offset);
   double max_distance = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    max_distance = std::max(max_distance, std::abs(line.SignedDistance(p[i])));
+    max_distance = std::max(max_distance, std::abs(normal.dot(p[i]) - offset));
   }
   return max_distance;
 }
@@ -79,12 +81,13 @@ void SplitAndMerge::Run(const Eigen::Vector2d* points, const std::vector<IndexRa
     IndexRange& right = (*segments)[k];
     if (left.end - 1 != right.begin || left.size() < 3 || right.size() < 3) continue;
     const Eigen::Vector2d& shared = points[right.begin];
-    const double to_left =
-        std::abs(FitLineFromMoments(ComputeMoments(points + left.begin, left.size() - 1))
-                     .SignedDistance(shared));
-    const double to_right =
-        std::abs(FitLineFromMoments(ComputeMoments(points + right.begin + 1, right.size() - 1))
-                     .SignedDistance(shared));
+    Eigen::Vector2d normal;
+    double offset;
+    FitNormalFromMoments(ComputeMoments(points + left.begin, left.size() - 1), &normal, &offset);
+    const double to_left = std::abs(normal.dot(shared) - offset);
+    FitNormalFromMoments(ComputeMoments(points + right.begin + 1, right.size() - 1), &normal,
+                         &offset);
+    const double to_right = std::abs(normal.dot(shared) - offset);
     if (to_left <= to_right) {
       ++right.begin;
     } else {

@@ -11,31 +11,39 @@ namespace {
 
 // PAPER.md 2 sums over the associated pairs, for one choice of representations.
 struct LineSums {
-  double a = 0.0, b = 0.0, c = 0.0;     // sum cos^2, sin^2, sin cos of theta_m
-  double d = 0.0, e = 0.0;              // sum (rho_d - rho_m) cos, (rho_d - rho_m) sin
-  double f = 0.0;                       // sum (rho_d - rho_m)^2, for the residual
-  double sin_sum = 0.0, cos_sum = 0.0;  // of the implied headings wrap(theta_m - theta_d)
+  double a = 0.0, b = 0.0, c = 0.0;  // sum cos^2, sin^2, sin cos of theta_m
+  double d = 0.0, e = 0.0;           // sum (rho_d - rho_m) cos, (rho_d - rho_m) sin
+  double f = 0.0;                    // sum (rho_d - rho_m)^2, for the residual
+  // Sum of the implied headings wrap(theta_m - theta_d) as offsets from the heading the
+  // representations were aligned to (each within pi/2 of it), and their mean heading.
+  double offset_sum = 0.0;
+  double heading = 0.0;
   int unflipped = 0;
 };
 
+// Wraps to (-pi, pi] with additions only: a few steps for angles near the range,
+// cheaper than std::remainder on this hot path.
+double WrapNear(double a) {
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a <= -kPi) a += 2.0 * kPi;
+  return a;
+}
+
 LineSums Accumulate(const LinePair* pairs, size_t n, double heading) {
   LineSums s;
-  const double ch = std::cos(heading), sh = std::sin(heading);
   for (size_t i = 0; i < n; ++i) {
     const Line2D& d = pairs[i].detected;
     const Line2D& m = pairs[i].map;
-    const double cm = std::cos(m.theta), sm = std::sin(m.theta);
-    const double cd = std::cos(d.theta), sd = std::sin(d.theta);
-    // The implied heading theta_m - theta_d as (cos, sin), without wrapping.
-    double ci = cm * cd + sm * sd, si = sm * cd - cm * sd;
+    // The implied heading theta_m - theta_d, as an offset from `heading`.
+    double offset = WrapNear(m.theta - d.theta - heading);
     double rho_d = d.rho;
-    if (ci * ch + si * sh < 0.0) {  // more than pi/2 from `heading`
-      rho_d = -rho_d;               // (-rho, theta + pi): the same line
-      ci = -ci;
-      si = -si;
+    if (std::abs(offset) > kPi / 2.0) {
+      rho_d = -rho_d;  // (-rho, theta + pi): the same line
+      offset = WrapNear(offset - kPi);
     } else {
       ++s.unflipped;
     }
+    const double cm = std::cos(m.theta), sm = std::sin(m.theta);
     const double dr = rho_d - m.rho;
     s.a += cm * cm;
     s.b += sm * sm;
@@ -43,9 +51,9 @@ LineSums Accumulate(const LinePair* pairs, size_t n, double heading) {
     s.d += dr * cm;
     s.e += dr * sm;
     s.f += dr * dr;
-    s.sin_sum += si;
-    s.cos_sum += ci;
+    s.offset_sum += offset;
   }
+  s.heading = WrapAngle(heading + s.offset_sum / static_cast<double>(n));
   return s;
 }
 
@@ -150,8 +158,10 @@ std::optional<PoseFromLines> EstimatePoseFromLines(const LinePair* pairs, size_t
     }
   }
 
-  // PAPER.md 2: h = circular mean of wrap(theta_m - theta_d), R_h = sigma_theta^2 / N.
-  const double heading = std::atan2(sums.sin_sum, sums.cos_sum);
+  // PAPER.md 2: h = circular mean of wrap(theta_m - theta_d), R_h = sigma_theta^2 / N;
+  // the mean is taken of the angles unwrapped around the aligned heading (all within
+  // pi/2 of it), which needs no sin/cos per line.
+  const double heading = sums.heading;
   const double var_rho = options.sigma_rho * options.sigma_rho;
   const double var_theta = options.sigma_theta * options.sigma_theta;
   out.heading_observed = true;
@@ -200,7 +210,7 @@ std::optional<PoseFromLines> EstimatePoseFromLines(const LinePair* pairs, size_t
   } else {
     cov_xy += options.unobserved_variance * position.v * position.v.transpose();
   }
-  // atan2 is already in (-pi, pi]: set the fields, no second wrap.
+  // Already wrapped: set the fields, no second wrap.
   out.map_from_robot.x = p.x();
   out.map_from_robot.y = p.y();
   out.map_from_robot.theta = heading;

@@ -114,11 +114,14 @@ void AcquisitionService::WaitForReaders() {
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(options_.wait_for_readers_s()));
   while (std::chrono::steady_clock::now() < give_up) {
-    if (scan_writer_.MatchedReaders() > 0 && odometry_writer_.MatchedReaders() > 0) return;
+    if (scan_writer_.MatchedReaders() >= static_cast<uint32_t>(options_.min_scan_readers()) &&
+        odometry_writer_.MatchedReaders() > 0) {
+      return;
+    }
     if (!WaitUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(20))) return;
   }
-  spdlog::warn("starting without a reader of {}",
-               scan_writer_.MatchedReaders() == 0 ? "mrslam/scan" : "mrslam/odometry");
+  spdlog::warn("starting with {} reader(s) of mrslam/scan and {} of mrslam/odometry",
+               scan_writer_.MatchedReaders(), odometry_writer_.MatchedReaders());
 }
 
 void AcquisitionService::PublishClock(Time stamp) {

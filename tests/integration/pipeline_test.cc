@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,9 @@ class PipelineTest : public ::testing::Test {
     p.push_back(StartService("mrslam-line-extractor", "line_extractor", domain, dir_));
     p.push_back(StartService("mrslam-estimator", "estimator", domain, dir_,
                              {"--trajectory", dir_ + "/trajectory.txt"}));
+    // Let them discover each other (the recorder must see the extractor's lines writer
+    // before the first scan); the acquisition itself waits for its own readers.
+    std::this_thread::sleep_for(std::chrono::seconds(2));
     return p;
   }
 
@@ -63,7 +67,7 @@ TEST_F(PipelineTest, SimulatedLoopRunsThroughAllServicesAndLeavesMapTrajectoryAn
   auto consumers = StartConsumers(kDomain);
   auto acquisition = StartService(
       "mrslam-acquisition", "acquisition", kDomain, dir_,
-      {"sim", "--rate", "25", "--set", "scenarios_dir=\"" + std::string(MRSLAM_SOURCE_DIR) +
+      {"sim", "--rate", "25", "--set", "min_scan_readers=2", "--set", "scenarios_dir=\"" + std::string(MRSLAM_SOURCE_DIR) +
                                            "/deploy/scenarios\"",
        "--set", "truth_out=\"" + dir_ + "/truth.txt\""});
   ASSERT_EQ(acquisition->Wait(milliseconds(120000)), std::optional<int>(0))
@@ -100,7 +104,7 @@ TEST_F(PipelineTest, CarmenLogReplayedAtTenTimesRealTimeLosesNoScan) {
   ASSERT_TRUE(std::filesystem::exists(log)) << log;
   auto consumers = StartConsumers(kDomain);
   auto acquisition = StartService("mrslam-acquisition", "acquisition", kDomain, dir_,
-                                  {"carmen:" + log, "--rate", "10"});
+                                  {"carmen:" + log, "--rate", "10", "--set", "min_scan_readers=2"});
   ASSERT_EQ(acquisition->Wait(milliseconds(120000)), std::optional<int>(0));
   StopCleanly(consumers);
 

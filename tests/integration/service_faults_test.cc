@@ -154,8 +154,21 @@ TEST_F(ServiceFaultsTest, EstimatorCountsAndDropsBadSamplesAndKeepsRunning) {
   ASSERT_TRUE(WaitForMatch(odometry));
   ASSERT_TRUE(WaitForMatch(lines));
 
+  auto input = [&](const std::string& topic) -> InputHealth {
+    for (const InputHealth& in : estimator_health.inputs) {
+      if (in.topic == topic) return in;
+    }
+    return InputHealth{};
+  };
+  // Data time first (the reference of the stamp checks): topics are not ordered with
+  // respect to each other, so wait until the estimator says it has the clock.
   const Time t0 = Time::FromSeconds(2000.0);
-  ASSERT_TRUE(clock.Write(ClockAt(t0, 0)).ok());
+  ASSERT_TRUE(DispatchUntil(
+      [&] {
+        (void)clock.Write(ClockAt(t0, 0));
+        return input("mrslam/clock").received > 0;
+      },
+      milliseconds(10000)));
   ASSERT_TRUE(odometry.Write(Odometry(t0, 0, 0.1, 0.0)).ok());
   // NaN speed; no valid field at all; a stamp an hour in the future.
   ASSERT_TRUE(odometry.Write(Odometry(t0 + Duration::Milliseconds(100), 1,
@@ -176,12 +189,7 @@ TEST_F(ServiceFaultsTest, EstimatorCountsAndDropsBadSamplesAndKeepsRunning) {
   dds::ToIdl(scan, "wheelchair", &storage, &msg);
   ASSERT_TRUE(lines.Write(msg).ok());
 
-  auto dropped = [&](const std::string& topic) -> uint32_t {
-    for (const InputHealth& in : estimator_health.inputs) {
-      if (in.topic == topic) return in.dropped_samples;
-    }
-    return 0;
-  };
+  auto dropped = [&](const std::string& topic) { return input(topic).dropped_samples; };
   EXPECT_TRUE(DispatchUntil(
       [&] { return dropped("mrslam/odometry") >= 3 && dropped("mrslam/lines") >= 1; },
       milliseconds(10000)))

@@ -72,6 +72,34 @@ TEST_F(LineFitTest, LinesThroughTheSensorAreRecoveredUpToTheFlip) {
   }
 }
 
+TEST_F(LineFitTest, TrigFreeNormalIsTheSameLine) {
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const auto points = PointsOnLine(CanonicalLine(3.0, angle(rng_)), -1.0, 2.0, 20, 0.02, &rng_);
+    const SegmentMoments m = ComputeMoments(points.data(), points.size());
+    const Line2D line = FitLineFromMoments(m);
+    Eigen::Vector2d normal;
+    double offset;
+    FitNormalFromMoments(m, &normal, &offset);
+    EXPECT_NEAR(normal.norm(), 1.0, kExactTolerance);
+    const Eigen::Vector2d r =
+        LineResidual(CanonicalLine(offset, std::atan2(normal.y(), normal.x())), line);
+    EXPECT_NEAR(r.norm(), 0.0, kExactTolerance) << trial;
+  }
+  // Axis-aligned and degenerate scatter.
+  for (const SegmentMoments& m :
+       {SegmentMoments{3, 1.0, 2.0, 1.0, 0.0, 0.0}, SegmentMoments{3, 1.0, 2.0, 0.0, 1.0, 0.0},
+        SegmentMoments{1, 1.0, 2.0, 0.0, 0.0, 0.0}}) {
+    const Line2D line = FitLineFromMoments(m);
+    Eigen::Vector2d normal;
+    double offset;
+    FitNormalFromMoments(m, &normal, &offset);
+    EXPECT_NEAR(
+        LineResidual(CanonicalLine(offset, std::atan2(normal.y(), normal.x())), line).norm(), 0.0,
+        kExactTolerance);
+  }
+}
+
 TEST_F(LineFitTest, IsInvariantToPointOrder) {
   for (int trial = 0; trial < 20; ++trial) {
     std::vector<Eigen::Vector2d> points =
