@@ -30,10 +30,13 @@ echo "== ctest (all but the benchmarks)"
 ctest --test-dir build -LE bench -j"$jobs" --output-on-failure --timeout 300
 
 if [[ $sanitize -eq 1 ]]; then
-  echo "== ASan + UBSan build of the unit tests (build-asan/)"
+  # The unit tests cover every library the services are made of; the services themselves
+  # are exercised by the integration tests above.
+  echo "== ASan + UBSan build of the libraries and unit tests (build-asan/)"
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DMRSLAM_SANITIZE=ON -DMRSLAM_BUILD_BENCHMARKS=OFF -DMRSLAM_WERROR=ON >/dev/null
+    -DMRSLAM_SANITIZE=ON -DMRSLAM_BUILD_BENCHMARKS=OFF -DMRSLAM_BUILD_SERVICES=OFF \
+    -DMRSLAM_WERROR=ON >/dev/null
   cmake --build build-asan -j"$jobs"
   echo "== ctest -L unit under sanitizers"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

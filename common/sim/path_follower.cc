@@ -17,9 +17,6 @@ constexpr double kSearchWindowLookaheads = 2.0;
 constexpr double kTurnOnSpotAngle = 1.0;  // rad, ~57 deg
 // Gain of the heading controller (turn on the spot), 1/s.
 constexpr double kHeadingGain = 1.5;
-// Speeds below these count as standing still.
-constexpr double kStillSpeed = 1e-3;
-constexpr double kStillYawRate = 1e-3;
 
 double Clamp(double x, double limit) { return std::max(-limit, std::min(limit, x)); }
 
@@ -123,12 +120,9 @@ SpeedCommand PathFollower::Update(const Pose2D& world_from_robot, double dt) {
       wanted.w = kHeadingGain * error;
     }
   }
-  SpeedCommand command = Limit(wanted, dt);
-  if (phase_ == Phase::kDone && std::abs(command.v) < kStillSpeed &&
-      std::abs(command.w) < kStillYawRate) {
-    command = last_ = SpeedCommand{};
-  }
-  return command;
+  // Once done the wanted speeds are zero, and Limit reaches exactly zero (x + -x == 0)
+  // within the deceleration limits: done() then holds.
+  return Limit(wanted, dt);
 }
 
 }  // namespace mrslam::sim

@@ -70,7 +70,7 @@ FastSlam::FastSlam(const FastSlamOptions& options, const LineMap* known_map)
       landmark.misses = m.misses;
       store.Add(landmark);
     }
-    known_map_ = std::move(store);
+    known_map_ = std::make_shared<const LandmarkStore>(std::move(store));
   }
 }
 
@@ -89,7 +89,7 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
                       map_from_robot.theta + sigma_theta * normal(rng_));
     }
     p.log_weight = 0.0;
-    p.map = slam_ ? LandmarkStore(options_.grid_cell_m()) : *known_map_;
+    p.map = slam_ ? std::make_shared<LandmarkStore>(options_.grid_cell_m()) : known_map_;
     p.node = sigma_xy > 0.0 || sigma_theta > 0.0
                  ? std::make_shared<PathNode>(stamp, p.pose, nullptr)
                  : root;
@@ -200,7 +200,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
                             (options_.filter() == FastSlamOptions::MCL && options_.mcl_line_proposal());
   const Pose2D prior = particle->pose * delta_;
   const Eigen::Matrix3d prior_cov = PriorCovariance(particle->pose);
-  LandmarkStore& map = particle->map;
+  const LandmarkStore& map = *particle->map;
   map.Query(prior.translation(), prior.translation(), query_radius, &candidates_);
 
   Pose2D pose;
@@ -286,18 +286,24 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
   for (const LineAssociation& a : associations_) outcome.matched += a.slot >= 0 ? 1 : 0;
 
   if (slam_) {
+    // Copy on write: this particle's own store from here on (shares chunks and cells).
+    if (particle->map.use_count() > 1) {
+      particle->map = std::make_shared<LandmarkStore>(*particle->map);
+    }
+    // The only owner, and the store was made non-const (make_shared<LandmarkStore>): the
+    // const_cast is safe.
+    LandmarkStore& own_map = const_cast<LandmarkStore&>(*particle->map);
     // Map update from the drawn pose: EKF updates of the matched landmarks.
-    std::vector<char> matched_slot;
     for (size_t i = 0; i < measurements.size(); ++i) {
       const LineAssociation& a = associations_[i];
       if (a.slot < 0) continue;
       const uint32_t slot = static_cast<uint32_t>(a.slot);
-      LineLandmark* landmark = map.Mutable(slot);
+      LineLandmark* landmark = own_map.Mutable(slot);
       UpdateLandmark(measurements[i], pose, landmark);
       ++landmark->hits;
       landmark->existence_log_odds =
           std::min(options_.max_log_odds(), landmark->existence_log_odds + options_.hit_log_odds());
-      map.Reindex(slot);
+      own_map.Reindex(slot);
     }
     // Misses: landmarks that should have been seen and were not (PAPER.md 4: "unstable
     // features (seen too rarely while in view) are removed").
@@ -306,13 +312,13 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       bool was_matched = false;
       for (const LineAssociation& a : associations_) was_matched |= a.slot == slot;
       if (was_matched) continue;
-      const LineLandmark& landmark = map.at(slot);
+      const LineLandmark& landmark = own_map.at(slot);
       if (VisibleLength(landmark, map_from_laser, scan) < options_.min_visible_length_m()) continue;
-      LineLandmark* mutable_landmark = map.Mutable(slot);
+      LineLandmark* mutable_landmark = own_map.Mutable(slot);
       ++mutable_landmark->misses;
       mutable_landmark->existence_log_odds -= options_.miss_log_odds();
       if (mutable_landmark->existence_log_odds < options_.remove_log_odds()) {
-        map.Remove(slot);
+        own_map.Remove(slot);
         ++outcome.removed;
       }
     }
@@ -322,7 +328,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       if (a.slot >= 0) continue;
       if (measurements[i].length() < options_.min_new_landmark_length_m()) continue;
       if (a.nearest_mahalanobis2 < options_.new_landmark_exclusion_chi2()) continue;
-      map.Add(InitializeLandmark(measurements[i], pose, particle->next_landmark_id++));
+      own_map.Add(InitializeLandmark(measurements[i], pose, particle->next_landmark_id++));
       ++outcome.added;
     }
   }
@@ -460,7 +466,7 @@ std::vector<PathPose> FastSlam::BestPath() const {
 }
 
 uint32_t FastSlam::BestLandmarkCount() const {
-  return particles_.empty() ? 0 : particles_[best_].map.num_alive();
+  return particles_.empty() ? 0 : particles_[best_].map->num_alive();
 }
 
 LineMap FastSlam::BestMap() const {
@@ -468,7 +474,7 @@ LineMap FastSlam::BestMap() const {
   map.stamp = time_;
   map.version = updates_;
   if (particles_.empty()) return map;
-  for (const LineLandmark& l : particles_[best_].map.AliveLandmarks()) {
+  for (const LineLandmark& l : particles_[best_].map->AliveLandmarks()) {
     MapLandmark m;
     m.id = l.id;
     m.line = l.line;

@@ -99,7 +99,7 @@ class FastSlam {
   int num_particles() const { return static_cast<int>(particles_.size()); }
   const Pose2D& particle_pose(int i) const { return particles_[i].pose; }
   double particle_log_weight(int i) const { return particles_[i].log_weight; }
-  const LandmarkStore& particle_map(int i) const { return particles_[i].map; }
+  const LandmarkStore& particle_map(int i) const { return *particles_[i].map; }
   const FastSlamOptions& options() const { return options_; }
   // The motion since the last fused scan, in the frame of the pose there, and its
   // covariance.
@@ -112,7 +112,10 @@ class FastSlam {
   struct Particle {
     Pose2D pose;  // at the last fused scan
     double log_weight = 0.0;
-    LandmarkStore map;
+    // Shared between particles: resampling copies this pointer. Before its first write a
+    // particle takes its own copy of the store, which itself shares the chunks and cells
+    // (landmark_store.h); MCL's known map is never copied at all.
+    std::shared_ptr<const LandmarkStore> map;
     PathNodePtr node;
     uint64_t next_landmark_id = 1;
   };
@@ -140,7 +143,7 @@ class FastSlam {
   AssociationOptions association_;
   PoseFromLinesOptions pose_options_;
   bool slam_ = true;  // false for MCL: the map is fixed
-  std::optional<LandmarkStore> known_map_;
+  std::shared_ptr<const LandmarkStore> known_map_;
   std::mt19937_64 rng_;
   std::vector<Particle> particles_;
   bool initialized_ = false;

@@ -116,6 +116,9 @@ void AcquisitionService::WaitForReaders() {
   while (std::chrono::steady_clock::now() < give_up) {
     if (scan_writer_.MatchedReaders() >= static_cast<uint32_t>(options_.min_scan_readers()) &&
         odometry_writer_.MatchedReaders() > 0) {
+      WaitUntil(std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(options_.settle_s())));
       return;
     }
     if (!WaitUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(20))) return;

@@ -16,4 +16,8 @@ if(TARGET mrslam-estimator)
   mrslam_add_test(service_faults_test SOURCES service_faults_test.cc
     DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 120)
   add_dependencies(service_faults_test mrslam-estimator mrslam-map-server)
+  mrslam_add_test(live_offline_test SOURCES live_offline_test.cc
+    DEPS mrslam::estimator mrslam::sensor_log mrslam::eval mrslam::estimator_service mrslam::dds
+    LABELS "integration;dds" TIMEOUT 300)
+  add_dependencies(live_offline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator)
 endif()

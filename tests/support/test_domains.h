@@ -24,6 +24,8 @@ enum TestDomain : int {
   kEstimatorFaultDomain = 132,
   kMapServerRestartDomain = 133,
   kBadSamplesDomain = 134,
+  kLiveOfflineRealTimeDomain = 135,
+  kLiveOfflineFastDomain = 136,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),

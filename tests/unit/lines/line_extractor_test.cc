@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <atomic>
 #include <cstdlib>
 #include <limits>
@@ -10,6 +11,7 @@
 
 #include "common/config/options_loader.h"
 #include "common/geometry/angle.h"
+#include "common/io/carmen_reader.h"
 #include "tests/unit/lines/room_scan.h"
 
 // Counts heap allocations while `g_count_allocations` is set (this test binary only).
@@ -175,6 +177,50 @@ TEST_F(LineExtractorTest, SingleAndMultipleFitsFindTheSameSegments) {
   EXPECT_EQ(multiple.multiple_fit().constrained, 3);
   for (size_t i = 0; i < a.lines.size(); ++i) EXPECT_EQ(a.lines[i].n_points, b.lines[i].n_points);
 }
+
+class RealScanTest : public ::testing::TestWithParam<const char*> {};
+
+// On real scans: every line is well formed (canonical, enough points, long enough,
+// positive definite covariance, end points on the line), in both fits.
+TEST_P(RealScanTest, EveryExtractedLineIsWellFormed) {
+  CarmenLog log;
+  ASSERT_TRUE(
+      ReadCarmenLog(std::string(MRSLAM_DATASETS_DIR) + "/" + GetParam(), CarmenReadOptions(), &log)
+          .ok());
+  constexpr size_t kScans = 300;
+  constexpr double kOnLine = 1e-9;  // m
+  lines::LineExtractionOptions options;
+  for (bool multiple : {false, true}) {
+    options.mutable_multiple()->set_enabled(multiple);
+    LineExtractor extractor(options);
+    LineScan out;
+    size_t total = 0;
+    for (size_t i = 0; i < std::min(kScans, log.scans.size()); ++i) {
+      extractor.Extract(log.scans[i], &out);
+      total += out.lines.size();
+      for (const LineFeature& l : out.lines) {
+        EXPECT_GE(l.rho, 0.0);
+        EXPECT_GT(l.theta, -kPi);
+        EXPECT_LE(l.theta, kPi);
+        EXPECT_GE(l.n_points, static_cast<uint32_t>(options.split_merge().min_points()));
+        EXPECT_GE((l.last_point - l.first_point).norm(), options.split_merge().min_length());
+        EXPECT_GT(l.covariance(0, 0), 0.0);
+        EXPECT_GT(l.covariance.determinant(), 0.0);
+        const Line2D line{l.rho, l.theta};
+        EXPECT_LT(std::abs(line.SignedDistance(l.first_point)), kOnLine);
+        EXPECT_LT(std::abs(line.SignedDistance(l.last_point)), kOnLine);
+      }
+    }
+    EXPECT_GT(total, std::min(kScans, log.scans.size()));  // more than one line a scan
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Datasets, RealScanTest,
+                         ::testing::Values("intel.clf", "fr079.clf", "mit-csail.clf"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           const std::string name = info.param;
+                           return name.substr(0, name.find_first_of(".-"));
+                         });
 
 TEST(LineExtractionOptionsTest, DeployedConfigLoadsAndLimitsAreChecked) {
   lines::LineExtractionOptions options;

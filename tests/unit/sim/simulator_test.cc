@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 namespace mrslam::sim {
@@ -204,6 +205,20 @@ TEST_F(SimulatorTest, KnownMapOfTheFloorHoldsItsStructure) {
   EXPECT_GT(map.landmarks.size(), 100u);
   const Eigen::Vector4d bounds = loop_.scenario.world.Bounds();
   EXPECT_EQ(bounds, Eigen::Vector4d(0, 0, 50, 60)) << "the floor is 50 m x 60 m";
+}
+
+TEST(ScenarioTest, EveryBundledScenarioLoads) {
+  int scenarios = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(MRSLAM_SOURCE_DIR) + "/deploy/scenarios")) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() != ".pbtxt" || entry.path().stem() == "floor") continue;
+    Scenario scenario;
+    Status status = LoadScenarioFile(path, &scenario);
+    EXPECT_TRUE(status.ok()) << status.message();
+    ++scenarios;
+  }
+  EXPECT_GE(scenarios, 3);
 }
 
 TEST(ScenarioTest, LoadReportsTheFileAndTheBadField) {
