@@ -12,7 +12,7 @@ if(TARGET mrslam-estimator)
   mrslam_add_test(pipeline_test SOURCES pipeline_test.cc
     DEPS mrslam::eval mrslam::map_file mrslam::recording LABELS "integration;dds" TIMEOUT 300)
   add_dependencies(pipeline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
-    mrslam-map-server mrslam-recorder)
+    mrslam-map-server mrslam-recorder mrslam-pose-listener)
   mrslam_add_test(service_faults_test SOURCES service_faults_test.cc
     DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 120)
   add_dependencies(service_faults_test mrslam-estimator mrslam-map-server)

@@ -2,7 +2,9 @@
 // domain: the simulated loop run end to end, and a CARMEN log replayed at 10x.
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -65,6 +67,14 @@ class PipelineTest : public ::testing::Test {
 TEST_F(PipelineTest, SimulatedLoopRunsThroughAllServicesAndLeavesMapTrajectoryAndRecording) {
   constexpr int kDomain = testing::kPipelineSimDomain;
   auto consumers = StartConsumers(kDomain);
+  // Another DDS application, built from the IDL alone, listening to poses and maps.
+  setenv("CYCLONEDDS_URI",
+         ("file://" + std::string(MRSLAM_SOURCE_DIR) + "/deploy/cyclonedds/loopback.xml").c_str(),
+         1);
+  ChildProcess listener({std::string(MRSLAM_BINARY_DIR) +
+                             "/services/examples/c_subscriber/mrslam-pose-listener",
+                         std::to_string(kDomain), "wheelchair", "120"},
+                        dir_ + "/listener.log");
   auto acquisition = StartService(
       "mrslam-acquisition", "acquisition", kDomain, dir_,
       {"sim", "--rate", "25", "--set", "min_scan_readers=2", "--set", "scenarios_dir=\"" + std::string(MRSLAM_SOURCE_DIR) +
@@ -73,6 +83,12 @@ TEST_F(PipelineTest, SimulatedLoopRunsThroughAllServicesAndLeavesMapTrajectoryAn
   ASSERT_EQ(acquisition->Wait(milliseconds(120000)), std::optional<int>(0))
       << "acquisition did not finish; logs in " << dir_;
   StopCleanly(consumers);
+  listener.Kill();
+  std::ifstream listener_log(dir_ + "/listener.log");
+  const std::string heard((std::istreambuf_iterator<char>(listener_log)),
+                          std::istreambuf_iterator<char>());
+  EXPECT_NE(heard.find("pose "), std::string::npos) << "the C subscriber heard no pose";
+  EXPECT_NE(heard.find("map version "), std::string::npos) << "the C subscriber heard no map";
 
   eval::Trajectory trajectory, truth;
   ASSERT_TRUE(eval::ReadTrajectoryFile(dir_ + "/trajectory.txt", &trajectory).ok());
