@@ -284,6 +284,7 @@ void EstimatorService::Run() {
   while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(50));
   if (estimator_) estimator_->Flush();
   WriteTrajectory();
+  spdlog::info("published {} poses and map version {}", poses_published_, map_version_);
   HealthReport report;
   report.state = ServiceState::kStopping;
   report.inputs = monitor_.Inputs();

@@ -16,6 +16,10 @@ if(TARGET mrslam-estimator)
   mrslam_add_test(service_faults_test SOURCES service_faults_test.cc
     DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 120)
   add_dependencies(service_faults_test mrslam-estimator mrslam-map-server)
+  mrslam_add_test(deploy_configs_test SOURCES deploy_configs_test.cc
+    DEPS mrslam::acquisition_service mrslam::estimator_service mrslam::line_extractor_service
+      mrslam::map_server_service mrslam::recorder_service mrslam::config
+    LABELS "integration")
   mrslam_add_test(live_offline_test SOURCES live_offline_test.cc
     DEPS mrslam::estimator mrslam::sensor_log mrslam::eval mrslam::estimator_service mrslam::dds
     LABELS "integration;dds" TIMEOUT 300)

@@ -33,6 +33,10 @@ using std::chrono::milliseconds;
 // prediction steps may differ (numerically), so poses agree to millimetres.
 constexpr double kMaxPositionDifferenceM = 0.05;
 constexpr double kMaxHeadingDifferenceRad = 0.01;
+// A lag window (data time) wide enough that a busy test machine never delivers a sample
+// after its stamp was released, even at 10x (0.5 s of data is only 50 ms there). The
+// window changes when samples are released, not the order of the calls.
+constexpr double kLagS = 2.0;
 
 // The first `seconds` of a CARMEN log, as a new log in `path` (the dataset is read-only).
 void WriteLogPrefix(const std::string& source, const std::string& path, double seconds) {
@@ -56,6 +60,7 @@ void WriteLogPrefix(const std::string& source, const std::string& path, double s
 eval::Trajectory RunOffline(const std::string& log_path) {
   EstimatorServiceOptions options;
   EXPECT_TRUE(LoadOptionsFile(testing::DeployConfig("estimator"), &options).ok());
+  options.mutable_estimator()->mutable_scheduler()->set_max_lag_s(kLagS);
   SensorLog log;
   EXPECT_TRUE(LoadSensorLog(log_path, &log).ok());
   Status status;
@@ -106,8 +111,10 @@ TEST_P(LiveOfflineTest, DdsPipelineGivesTheOfflineTrajectory) {
   WriteLogPrefix(std::string(MRSLAM_DATASETS_DIR) + "/mit-csail.clf", log, rate > 1 ? 200 : 40);
 
   auto extractor = testing::StartService("mrslam-line-extractor", "line_extractor", domain, dir);
-  auto estimator = testing::StartService("mrslam-estimator", "estimator", domain, dir,
-                                         {"--trajectory", dir + "/live.txt"});
+  auto estimator = testing::StartService(
+      "mrslam-estimator", "estimator", domain, dir,
+      {"--trajectory", dir + "/live.txt", "--set",
+       "estimator.scheduler.max_lag_s=" + std::to_string(kLagS)});
   // Start the replay only once the estimator has matched the extractor's lines writer
   // (its health says so), so that not even the first scan is lost to discovery.
   {

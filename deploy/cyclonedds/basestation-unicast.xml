@@ -1,0 +1,25 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  The basestation host of the two-host split without multicast: DDS on the interface holding
+  10.250.0.3, discovery by unicast to the other host (10.250.0.2) and to this host's own
+  address (for the other participants on this host).
+-->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <NetworkInterface address="10.250.0.3" />
+      </Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>30</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="10.250.0.2" />
+        <Peer address="10.250.0.3" />
+      </Peers>
+      <LeaseDuration>3s</LeaseDuration>
+    </Discovery>
+  </Domain>
+</CycloneDDS>

@@ -1,0 +1,77 @@
+// Every shipped configuration file (deploy/config/*.pbtxt) parses and validates as the
+// message its "# proto-message:" header names, and every one is covered: a new file
+// without a known message fails here instead of at a user's start-up.
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <google/protobuf/message.h>
+#include <gtest/gtest.h>
+
+#include "common/config/options_loader.h"
+#include "common/dds/dds_options.pb.h"
+#include "common/fusion/scheduler_options.pb.h"
+#include "common/lines/line_extraction_options.pb.h"
+#include "common/logging/logging_options.pb.h"
+#include "common/motion/motion_model_options.pb.h"
+#include "common/slam/fastslam_options.pb.h"
+#include "services/acquisition/acquisition_options.pb.h"
+#include "services/estimator/estimator_service_options.pb.h"
+#include "services/line_extractor/line_extractor_options.pb.h"
+#include "services/map_server/map_server_options.pb.h"
+#include "services/recorder/recorder_options.pb.h"
+
+namespace mrslam {
+namespace {
+
+const google::protobuf::Message* Prototype(const std::string& name) {
+  static const std::map<std::string, const google::protobuf::Message*> kKnown = {
+      {"mrslam.AcquisitionOptions", &AcquisitionOptions::default_instance()},
+      {"mrslam.DdsOptions", &DdsOptions::default_instance()},
+      {"mrslam.EstimatorServiceOptions", &EstimatorServiceOptions::default_instance()},
+      {"mrslam.SchedulerOptions", &SchedulerOptions::default_instance()},
+      {"mrslam.slam.FastSlamOptions", &slam::FastSlamOptions::default_instance()},
+      {"mrslam.lines.LineExtractionOptions", &lines::LineExtractionOptions::default_instance()},
+      {"mrslam.LineExtractorServiceOptions", &LineExtractorServiceOptions::default_instance()},
+      {"mrslam.LoggingOptions", &LoggingOptions::default_instance()},
+      {"mrslam.MapServerOptions", &MapServerOptions::default_instance()},
+      {"mrslam.MotionModelOptions", &MotionModelOptions::default_instance()},
+      {"mrslam.RecorderOptions", &RecorderOptions::default_instance()},
+  };
+  auto it = kKnown.find(name);
+  return it == kKnown.end() ? nullptr : it->second;
+}
+
+std::string ProtoMessageHeader(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  const std::string key = "# proto-message: ";
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+    if (line.rfind(key, 0) == 0) return line.substr(key.size());
+  }
+  return "";
+}
+
+TEST(DeployConfigsTest, EveryShippedConfigLoadsAndValidatesAsItsMessage) {
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(MRSLAM_SOURCE_DIR) + "/deploy/config")) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    ++files;
+    const std::string path = entry.path().string();
+    const std::string name = ProtoMessageHeader(path);
+    ASSERT_FALSE(name.empty()) << path << ": no \"# proto-message:\" header";
+    const google::protobuf::Message* prototype = Prototype(name);
+    ASSERT_NE(prototype, nullptr) << path << ": unknown message " << name;
+    std::unique_ptr<google::protobuf::Message> options(prototype->New());
+    const Status status = LoadOptionsFile(path, options.get());
+    EXPECT_TRUE(status.ok()) << status.message();
+  }
+  EXPECT_GE(files, 11);
+}
+
+}  // namespace
+}  // namespace mrslam
