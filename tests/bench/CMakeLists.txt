@@ -30,3 +30,9 @@ mrslam_add_benchmark(sim_bench SOURCES sim_bench.cc
   DEPS mrslam::sim mrslam::recording mrslam::map_file)
 # slam engineer: FastSLAM update scaling.
 mrslam_add_benchmark(slam_bench SOURCES slam_bench.cc DEPS mrslam::slam)
+
+# Not a Google Benchmark: a probe that deploy/latency.sh runs next to the services.
+add_executable(pipeline_latency_probe pipeline_latency_probe.cc)
+target_link_libraries(pipeline_latency_probe PRIVATE mrslam::dds)
+mrslam_target_defaults(pipeline_latency_probe)
+set_target_properties(pipeline_latency_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
