@@ -20,6 +20,9 @@ option(MRSLAM_BUILD_SERVICES "Build the services and the mrslam tool (off: libra
 if(MRSLAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's -Wmaybe-uninitialized gives false positives inside libstdc++ (std::regex,
+  # std::function) under the sanitizers' instrumentation; the regular build keeps it.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
