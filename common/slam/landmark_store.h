@@ -74,7 +74,12 @@ class LandmarkStore {
   using Cell = std::vector<uint32_t>;
   using CellKey = int64_t;
 
-  CellKey Key(int64_t ix, int64_t iy) const { return (ix << 32) ^ (iy & 0xffffffffLL); }
+  // ix in the high half, iy in the low half. The shift is done unsigned: shifting a
+  // negative signed value is undefined behaviour (UBSan); the bits are the same.
+  CellKey Key(int64_t ix, int64_t iy) const {
+    return static_cast<CellKey>((static_cast<uint64_t>(ix) << 32) ^
+                                (static_cast<uint64_t>(iy) & 0xffffffffULL));
+  }
   // Calls f(key) for every cell the segment a-b widened by margin touches (a cell may be
   // visited more than once).
   template <typename F>
