@@ -157,6 +157,21 @@ bool CarmenReader::ParseOdometry(CarmenRecord* record) {
   return true;
 }
 
+bool CarmenReader::ParsePoseFields(size_t first, const char* type, double pose[6]) {
+  for (int k = 0; k < 6; ++k) {
+    const std::string_view f = fields_[first + k];
+    if (!ParseDouble(f, &pose[k])) {
+      Report(LogProblemKind::kNotANumber, std::string(type) + " pose field " + Quoted(f));
+      return false;
+    }
+    if (!std::isfinite(pose[k])) {
+      Report(LogProblemKind::kBadValue, std::string(type) + " pose is not finite");
+      return false;
+    }
+  }
+  return true;
+}
+
 bool CarmenReader::ParseFlaser(CarmenRecord* record) {
   int64_t n = 0;
   if (fields_.size() < 2 || !ParseCount(fields_[1], &n)) {
@@ -191,17 +206,7 @@ bool CarmenReader::ParseFlaser(CarmenRecord* record) {
     scan.ranges[i] = static_cast<float>(r);
   }
   double pose[6];
-  for (int k = 0; k < 6; ++k) {
-    const std::string_view f = fields_[2 + count + k];
-    if (!ParseDouble(f, &pose[k])) {
-      Report(LogProblemKind::kNotANumber, "FLASER pose field " + Quoted(f));
-      return false;
-    }
-    if (!std::isfinite(pose[k])) {
-      Report(LogProblemKind::kBadValue, "FLASER pose is not finite");
-      return false;
-    }
-  }
+  if (!ParsePoseFields(2 + count, "FLASER", pose)) return false;
   if (non_finite > 0) {
     Report(LogProblemKind::kNonFiniteRange,
            std::to_string(non_finite) + " of " + std::to_string(n) + " readings NaN/inf");
@@ -273,17 +278,7 @@ bool CarmenReader::ParseRobotLaser(CarmenRecord* record) {
   }
   const size_t pose_field = remission_field + 1 + static_cast<size_t>(m);
   double pose[6];  // laser pose, robot pose (both in the odometry frame)
-  for (int k = 0; k < 6; ++k) {
-    const std::string_view f = fields_[pose_field + k];
-    if (!ParseDouble(f, &pose[k])) {
-      Report(LogProblemKind::kNotANumber, "ROBOTLASER1 pose field " + Quoted(f));
-      return false;
-    }
-    if (!std::isfinite(pose[k])) {
-      Report(LogProblemKind::kBadValue, "ROBOTLASER1 pose is not finite");
-      return false;
-    }
-  }
+  if (!ParsePoseFields(pose_field, "ROBOTLASER1", pose)) return false;
   if (non_finite > 0) {
     Report(LogProblemKind::kNonFiniteRange,
            std::to_string(non_finite) + " of " + std::to_string(n) + " readings NaN/inf");

@@ -129,6 +129,9 @@ class CarmenReader {
   bool ParseLine(std::string_view text, bool last_unterminated);
   bool ParseFlaser(CarmenRecord* record);
   bool ParseRobotLaser(CarmenRecord* record);
+  // The six pose fields of a laser line from fields_[first]: false (reported as `type`
+  // pose problems) for a non-number or a non-finite value.
+  bool ParsePoseFields(size_t first, const char* type, double pose[6]);
   bool ParseOdometry(CarmenRecord* record);
   void ParseHeaderComment(std::string_view text);
   void Report(LogProblemKind kind, std::string detail);
