@@ -26,8 +26,6 @@ class LineExtractorService {
 
   void Run();
   void Stop() { reactor_.Stop(); }
-  // One dispatch round, for tests: waits up to `timeout`.
-  void SpinOnce(Duration timeout);
 
   uint64_t scans_processed() const { return scans_processed_; }
   const InputMonitor& inputs() const { return monitor_; }
