@@ -94,23 +94,31 @@ const Hold& MultirateScheduler::hold(int stream) const {
   return holds_[streams_[stream].input_index];
 }
 
-Status MultirateScheduler::Admit(int stream, Time stamp, uint64_t seq) {
+MultirateScheduler::Admission MultirateScheduler::Admit(
+    int stream, Time stamp, uint64_t seq, const Eigen::Ref<const Eigen::VectorXd>* input,
+    Status* why) {
   StreamStats& s = stats_.streams[stream];
-  if (!filter_time_) return Status::Ok();
+  if (!filter_time_) return Admission::kQueue;
   const bool after_last =
       !has_last_key_ || KeyLess(last_stamp_, last_stream_, last_seq_, stamp, stream, seq);
-  if (stamp >= *filter_time_ && after_last) return Status::Ok();
+  if (stamp >= *filter_time_ && after_last) return Admission::kQueue;
   std::ostringstream os;
   if (has_last_key_ && stamp == last_stamp_ && stream == last_stream_ && seq == last_seq_) {
     ++s.duplicates;
     os << "duplicate sample on stream \"" << s.name << "\" at " << stamp << " seq " << seq
        << ": dropped";
+  } else if (input && holds_[streams_[stream].input_index].AddSample(stamp, *input).ok()) {
+    // The steps before the filter time were taken without it, but the hold extrapolates
+    // the steps to come from it: better than dropping the newest thing known.
+    ++s.late_held;
+    return Admission::kTakenByHold;
   } else {
     ++s.late;
     os << "late sample on stream \"" << s.name << "\": stamp " << stamp
        << " is before the filter time " << *filter_time_ << ": dropped";
   }
-  return Status::Error(os.str());
+  *why = Status::Error(os.str());
+  return Admission::kRefused;
 }
 
 Status MultirateScheduler::AddInput(int stream, Time stamp, uint64_t seq,
@@ -124,18 +132,21 @@ Status MultirateScheduler::AddInput(int stream, Time stamp, uint64_t seq,
     return Status::Error("input on stream \"" + s.name +
                          "\": wrong dimension or a value that is not finite");
   }
-  Status admitted = Admit(stream, stamp, seq);
-  if (!admitted.ok()) return admitted;
-  Event event;
-  event.stamp = stamp;
-  event.stream = stream;
-  event.seq = seq;
-  event.value = value;
-  heap_.push_back(std::move(event));
-  std::push_heap(heap_.begin(), heap_.end(), &Later);
-  ++s.accepted;
+  Status why;
+  const Admission admission = Admit(stream, stamp, seq, &value, &why);
+  if (admission == Admission::kRefused) return why;
   if (!s.last_stamp || stamp > *s.last_stamp) s.last_stamp = stamp;
   if (!newest_seen_ || stamp > *newest_seen_) newest_seen_ = stamp;
+  if (admission == Admission::kQueue) {
+    Event event;
+    event.stamp = stamp;
+    event.stream = stream;
+    event.seq = seq;
+    event.value = value;
+    heap_.push_back(std::move(event));
+    std::push_heap(heap_.begin(), heap_.end(), &Later);
+    ++s.accepted;
+  }
   Dispatch();
   return Status::Ok();
 }
@@ -147,8 +158,12 @@ Status MultirateScheduler::AddMeasurement(int stream, LineScan scan) {
   }
   StreamStats& s = stats_.streams[stream];
   const Time stamp = scan.stamp;
-  Status admitted = Admit(stream, stamp, scan.seq);
-  if (!admitted.ok()) return admitted;
+  Status why;
+  if (Admit(stream, stamp, scan.seq, nullptr, &why) != Admission::kQueue) return why;
+  if (options_.measurement_release() == SchedulerOptions::ON_ARRIVAL &&
+      (!released_until_ || stamp > *released_until_)) {
+    released_until_ = stamp;
+  }
   Event event;
   event.stamp = stamp;
   event.stream = stream;
@@ -173,27 +188,36 @@ void MultirateScheduler::Flush() {
   Dispatch();
 }
 
-bool MultirateScheduler::Released(Time t) const {
+bool MultirateScheduler::Released(Time t, int stream) const {
   if (flushed_until_ && t <= *flushed_until_) return true;
+  if (released_until_ && t <= *released_until_) return true;
   if (newest_seen_ && t <= *newest_seen_ - max_lag_) return true;
   if (!options_.streams_in_order() || stats_.streams.empty()) return false;
-  // Every stream has delivered something newer than t: nothing older can come from an
-  // in-order stream (strict, since a stream may deliver two samples with one stamp).
-  for (const StreamStats& s : stats_.streams) {
-    if (!s.last_stamp || !(t < *s.last_stamp)) return false;
+  // Nothing that sorts before (t, stream) can still come from an in-order stream that has
+  // delivered something after it. The sample's own stream has (the sample itself: its next
+  // one sorts after it); another stream must have passed t, or reached t with a larger id.
+  for (int id = 0; id < static_cast<int>(stats_.streams.size()); ++id) {
+    if (id == stream) continue;
+    const std::optional<Time>& last = stats_.streams[id].last_stamp;
+    if (!last) return false;
+    if (*last > t) continue;
+    if (*last == t && stream >= 0 && id > stream) continue;
+    return false;
   }
   return true;
 }
 
 void MultirateScheduler::Dispatch() {
   while (true) {
-    const bool has_next = !heap_.empty() && Released(heap_.front().stamp);
+    const bool has_next =
+        !heap_.empty() && Released(heap_.front().stamp, heap_.front().stream);
     if (filter_time_ && !single_rate_) {
-      // At least every Ts: predict to the next period unless an event comes first. The
-      // tick is only taken once its time is released, i.e. once every event before it is
-      // known, so ticks and events interleave the same way for any arrival order.
+      // At least every Ts: predict to the next period unless an event comes first. A tick
+      // before a released event is known to be complete (everything before the event is);
+      // otherwise the tick waits for its own release, so that ticks and events interleave
+      // the same way for any arrival order.
       const Time tick = *filter_time_ + period_;
-      if (!(has_next && heap_.front().stamp <= tick) && Released(tick)) {
+      if (has_next ? tick < heap_.front().stamp : Released(tick, /*stream=*/-1)) {
         PredictTo(tick);
         continue;
       }

@@ -14,18 +14,26 @@
 //   updated.
 //
 // Ordering. Samples are dispatched in the order of the key (stamp, stream id, seq). A
-// sample at t waits until t is "released": some sample (or AdvanceTo clock tick) newer
-// than t + max_lag has been seen, or, with streams_in_order, every registered stream has
-// delivered a sample newer than t. Given the same samples, the calls on the filter are the
+// sample waits until its key is "released": some sample (or AdvanceTo clock tick) newer
+// than its stamp + max_lag has been seen, or, with streams_in_order, every other stream
+// has delivered a sample after it in key order (its own stream is in order, so it never
+// waits for its own next sample). Given the same samples, the calls on the filter are the
 // same whatever the arrival interleaving, as long as no sample arrives after its stamp
 // was released (within the lag window).
 //
-// Late-sample policy: drop and count. A sample whose key is not after the last
-// dispatched one (the filter has already passed its stamp) is refused with a Status that
-// says so and counted in stats().streams[id].late. No history is kept for re-fusion: a
-// late scan would need the particle set as it was at the scan's stamp. A sample that is
-// after the filter time but arrives after its stamp was released is still fused, in order.
-// Duplicates (same key) are dropped and counted.
+// measurement_release ON_ARRIVAL (live): a measurement releases everything up to its own
+// stamp as it arrives, so it is fused at once, the inputs extrapolated by their holds to
+// its stamp, instead of waiting for every input to pass it. Offline (samples in stamp
+// order) this gives the same calls as WHEN_ORDERED.
+//
+// Late-sample policy. A sample whose key is not after the last dispatched one (the filter
+// has already passed its stamp) cannot be fused: no history is kept for re-fusion (a late
+// scan would need the particle set as it was at the scan's stamp). A late measurement is
+// refused with a Status that says so and counted in stats().streams[id].late. A late input
+// still enters its hold if it is newer than the hold's newest sample (counted as
+// late_held): the steps already taken are not redone, the steps to come extrapolate from
+// it. A sample after the filter time that arrives after its stamp was released is still
+// fused, in order. Duplicates (same key) are dropped and counted.
 //
 // No I/O, no clock: data time comes in with the samples and AdvanceTo. This class is
 // thread-compatible; the filter is called synchronously from Add*/AdvanceTo/Flush.
@@ -57,6 +65,7 @@ class MultirateScheduler {
     uint64_t accepted = 0;    // queued
     uint64_t dispatched = 0;  // given to the hold or the filter
     uint64_t late = 0;        // dropped: the filter had passed its stamp
+    uint64_t late_held = 0;   // an input after the filter passed its stamp: hold only
     uint64_t duplicates = 0;  // dropped: same (stamp, seq) as one already taken
     uint64_t rejected = 0;    // refused: bad dimension, not finite, rejected by the hold
     std::optional<Time> last_stamp;
@@ -122,8 +131,13 @@ class MultirateScheduler {
   static bool KeyLess(Time s1, int id1, uint64_t q1, Time s2, int id2, uint64_t q2);
 
   MultirateScheduler(const SchedulerOptions& options, MultirateFilter* filter);
-  Status Admit(int stream, Time stamp, uint64_t seq);
-  bool Released(Time t) const;
+  enum class Admission { kQueue, kTakenByHold, kRefused };
+  // Whether a sample is queued, or, being late, taken by its hold (an input, `input` given)
+  // or refused with the reason in `why`.
+  Admission Admit(int stream, Time stamp, uint64_t seq,
+                  const Eigen::Ref<const Eigen::VectorXd>* input, Status* why);
+  // Whether everything that sorts before (t, stream) is known; stream -1 for a Ts tick at t.
+  bool Released(Time t, int stream) const;
   void Dispatch();
   void DispatchEvent(Event& event);
   void PredictTo(Time to);
@@ -140,6 +154,7 @@ class MultirateScheduler {
   std::vector<Event> heap_;
   std::optional<Time> newest_seen_;
   std::optional<Time> flushed_until_;
+  std::optional<Time> released_until_;  // ON_ARRIVAL: the newest measurement's stamp
   std::optional<Time> filter_time_;
   bool has_last_key_ = false;
   Time last_stamp_;

@@ -173,7 +173,11 @@ void EstimatorService::OnLines(const mrslam_LineScan& msg) {
   }
   if (!AcceptStamp(kLines, lines.stamp)) return;
   monitor_.OnSample(kLines, lines.stamp);
+  // The compute of what the scan released: the predictions up to its stamp and the update.
+  const auto start = std::chrono::steady_clock::now();
   status = estimator_->AddLines(std::move(lines));
+  update_time_.Add(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   if (!status.ok()) {
     monitor_.OnLate(kLines);
     warnings_.Warn("lines refused", "lines: " + status.message());
@@ -227,6 +231,16 @@ void EstimatorService::OnUpdate(const LineScan& /*scan*/, const slam::UpdateResu
   if (!status.ok()) warnings_.Warn("map write", status.message());
 }
 
+namespace {
+
+uint64_t LateHeldInputs(const MultirateScheduler::Stats& stats) {
+  uint64_t n = 0;
+  for (const MultirateScheduler::StreamStats& s : stats.streams) n += s.late_held;
+  return n;
+}
+
+}  // namespace
+
 void EstimatorService::PublishHealth(bool force) {
   HealthReport report;
   report.state = monitor_.State(&report.message);
@@ -239,6 +253,9 @@ void EstimatorService::PublishHealth(bool force) {
     report.message += std::string(report.message.empty() ? "" : "; ") + "waiting for the map";
   }
   report.inputs = monitor_.Inputs();
+  // The compute a line scan costs here (predictions to its stamp and the update).
+  report.latency_p50_ms = update_time_.Percentile(0.5);
+  report.latency_p99_ms = update_time_.Percentile(0.99);
   if (estimator_) {
     const auto& stats = estimator_->scheduler().stats();
     report.metrics = {{"n_eff", last_pose_ ? last_pose_->n_eff : 0.0},
@@ -247,21 +264,19 @@ void EstimatorService::PublishHealth(bool force) {
                       {"predictions", static_cast<double>(stats.predictions)},
                       {"updates", static_cast<double>(stats.updates)},
                       {"update_time_ms_p50", update_time_.Percentile(0.5)},
+                      {"inputs_late_held", static_cast<double>(LateHeldInputs(stats))},
                       {"poses_published", static_cast<double>(poses_published_)}};
   }
   health_.MaybePublish(report, WallClockNow(), force);
 }
 
 void EstimatorService::SpinOnce(Duration timeout) {
-  const auto start = std::chrono::steady_clock::now();
   reactor_.WaitAndDispatch(timeout);
   if (options_.time_source() == EstimatorServiceOptions::SYSTEM_CLOCK && estimator_) {
     const Time now = WallClockNow();
     data_time_ = now;
     estimator_->AdvanceTo(now);
   }
-  update_time_.Add(
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   PublishHealth(false);
 }
 

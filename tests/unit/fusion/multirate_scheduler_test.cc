@@ -296,8 +296,10 @@ TEST_F(MultirateSchedulerTest, WaitsForTheSlowerStreamUpToTheLag) {
   EXPECT_EQ(scheduler_->queued(), 5u);
   // A scan stamped 0.25 s arrives late in wall time but within the lag: fused in order.
   ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(250), 1)).ok());
-  // Now both streams have spoken: everything before 0.25 s is released at once.
-  EXPECT_EQ(*scheduler_->filter_time(), Ms(200));
+  // Now both streams have spoken: everything up to the scan is released at once (the
+  // scan does not wait for its own stream's next sample), the odometry after it is not.
+  EXPECT_EQ(*scheduler_->filter_time(), Ms(250));
+  EXPECT_EQ(scheduler_->stats().updates, 1u);
   scheduler_->Flush();
   std::vector<std::string> expected = {"P 0 100000000",         "P 100000000 200000000",
                                        "P 200000000 250000000", "U 1 250000000 1",
@@ -306,6 +308,73 @@ TEST_F(MultirateSchedulerTest, WaitsForTheSlowerStreamUpToTheLag) {
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_THAT(filter_.log[i], HasSubstr(expected[i])) << i;
   }
+}
+
+TEST_F(MultirateSchedulerTest, AScanDoesNotWaitForItsOwnStreamsNextSample) {
+  options_.set_max_lag_s(10.0);
+  options_.set_streams_in_order(true);
+  Make(options_);
+  ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(100), 1)).ok());
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(50), 0, Eigen::Vector2d(1.0, 0.0)).ok());
+  EXPECT_EQ(scheduler_->stats().updates, 0u);  // the odometry may still deliver before 0.1 s
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(150), 1, Eigen::Vector2d(1.0, 0.0)).ok());
+  EXPECT_EQ(scheduler_->stats().updates, 1u);  // not waiting for the scan at 0.5 s
+  EXPECT_EQ(*scheduler_->filter_time(), Ms(100));
+  // Same stamp on two streams: the smaller stream id sorts first and need not wait; the
+  // scan waits, since the odometry may deliver a second sample at 0.3 s.
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(300), 2, Eigen::Vector2d(1.0, 0.0)).ok());
+  ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(300), 2)).ok());
+  EXPECT_EQ(*scheduler_->filter_time(), Ms(300));
+  EXPECT_EQ(scheduler_->stats().updates, 1u);
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(301), 3, Eigen::Vector2d(1.0, 0.0)).ok());
+  EXPECT_EQ(scheduler_->stats().updates, 2u);
+}
+
+TEST_F(MultirateSchedulerTest, OnArrivalFusesAScanAtOnceThroughTheHolds) {
+  options_.set_max_lag_s(0.5);
+  options_.set_prediction_period_s(1.0);
+  options_.set_streams_in_order(true);
+  options_.set_measurement_release(SchedulerOptions::ON_ARRIVAL);
+  options_.mutable_input_hold()->set_primitive(HoldOptions::LAGRANGE);
+  options_.mutable_input_hold()->set_order(1);
+  Make(options_);
+  // v = t at 0, 0.1, 0.2 s.
+  for (int k = 0; k <= 2; ++k) {
+    ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(100 * k), k, Eigen::Vector2d(0.1 * k, 0)).ok());
+  }
+  EXPECT_EQ(scheduler_->stats().updates, 0u);  // inputs still wait for the lines stream
+  ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(250), 1)).ok());
+  // Fused at once, although no odometry is newer than 0.25 s.
+  EXPECT_EQ(scheduler_->stats().updates, 1u);
+  EXPECT_EQ(*scheduler_->filter_time(), Ms(250));
+  const RecordingFilter::Call& step = filter_.calls[filter_.calls.size() - 2];
+  EXPECT_EQ(step.from, Ms(200));
+  EXPECT_EQ(step.to, Ms(250));
+  EXPECT_NEAR(step.inputs[0].value(0), 0.225, 1e-12);  // the FOH extrapolated to 0.225 s
+  // The odometry sample at 0.24 s missed its step: it enters the hold for the next ones.
+  EXPECT_TRUE(scheduler_->AddInput(odometry_, Ms(240), 3, Eigen::Vector2d(0.24, 0)).ok());
+  EXPECT_EQ(scheduler_->stats().streams[odometry_].late_held, 1u);
+  EXPECT_EQ(scheduler_->stats().streams[odometry_].late, 0u);
+  EXPECT_EQ(scheduler_->hold(odometry_).newest_stamp(), Ms(240));
+  // Older than the hold's newest sample: nothing to take, dropped and counted.
+  EXPECT_FALSE(scheduler_->AddInput(odometry_, Ms(230), 4, Eigen::Vector2d(0.23, 0)).ok());
+  EXPECT_EQ(scheduler_->stats().streams[odometry_].late, 1u);
+  // A late scan is still refused.
+  EXPECT_FALSE(scheduler_->AddMeasurement(lines_, Scan(Ms(245), 2)).ok());
+  EXPECT_EQ(scheduler_->stats().streams[lines_].late, 1u);
+}
+
+TEST_F(MultirateSchedulerTest, OnArrivalGivesTheOrderedCallsWhenSamplesComeInStampOrder) {
+  SchedulerOptions options;
+  options.set_max_lag_s(0.25);
+  options.set_prediction_period_s(0.05);
+  options.mutable_input_hold()->set_primitive(HoldOptions::LAGRANGE);
+  options.mutable_input_hold()->set_order(2);
+  std::mt19937_64 rng(7);
+  const std::vector<Sample> samples = MakeSamples(rng, Duration::Milliseconds(250), true);
+  const std::vector<std::string> ordered = RunScheduler(options, samples, false);
+  options.set_measurement_release(SchedulerOptions::ON_ARRIVAL);
+  EXPECT_EQ(RunScheduler(options, samples, false), ordered);
 }
 
 TEST_F(MultirateSchedulerTest, SingleRateModePredictsOnlyAtScansWithTheInputHeldByZoh) {
