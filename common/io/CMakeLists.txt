@@ -2,10 +2,12 @@
 
 # --- engineer sim: map files, recordings, CARMEN writer ---
 find_package(ZLIB REQUIRED)
+mrslam_add_library(atomic_file SOURCES atomic_file.h atomic_file.cc DEPS mrslam::status)
 mrslam_add_library(map_file SOURCES map_file.h map_file.cc PROTOS line_map.proto
-  DEPS mrslam::map mrslam::status PRIVATE_DEPS ZLIB::ZLIB)
-mrslam_add_library(recording SOURCES recording.h recording.cc PROTOS recording.proto
-  DEPS mrslam::map_file mrslam::sensor mrslam::map mrslam::status PRIVATE_DEPS ZLIB::ZLIB)
+  DEPS mrslam::map mrslam::status PRIVATE_DEPS mrslam::atomic_file ZLIB::ZLIB)
+mrslam_add_library(recording SOURCES recording.h recording.cc unused_path.h unused_path.cc PROTOS recording.proto
+  DEPS mrslam::map_file mrslam::sensor mrslam::map mrslam::status
+  PRIVATE_DEPS mrslam::atomic_file ZLIB::ZLIB)
 mrslam_add_library(carmen_writer SOURCES carmen_writer.h carmen_writer.cc
   DEPS mrslam::sensor mrslam::geometry mrslam::time mrslam::status)
 # --- end engineer sim ---

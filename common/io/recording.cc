@@ -10,6 +10,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "common/io/atomic_file.h"
 #include "common/io/map_file.h"
 
 namespace mrslam {
@@ -41,10 +42,6 @@ std::string Frame(const std::string& payload) {
   PutU32(Crc32(payload), &frame);
   frame += payload;
   return frame;
-}
-
-std::string ErrnoText(const std::string& what, const std::string& path) {
-  return what + " " + path + ": " + std::strerror(errno);
 }
 
 io::Pose2DProto ToProto(const Pose2D& pose) {

@@ -1,5 +1,6 @@
 #include "services/acquisition/acquisition_service.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -178,10 +179,22 @@ void AcquisitionService::PublishHealth(ServiceState state, const std::string& me
 }
 
 void AcquisitionService::Run() {
-  const std::vector<SensorEvent> events = MergeByStamp(log_);
+  std::vector<SensorEvent> events = MergeByStamp(log_);
+  if (!events.empty() && options_.start_offset_s() > 0) {
+    const Time start = events.front().stamp + Duration::Seconds(options_.start_offset_s());
+    events.erase(events.begin(),
+                 std::find_if(events.begin(), events.end(),
+                              [&](const SensorEvent& e) { return e.stamp >= start; }));
+    if (events.empty()) {
+      spdlog::warn("--start-offset {} s is past the end of the source: nothing to publish",
+                   options_.start_offset_s());
+    }
+  }
   if (events.empty()) return;
   WaitForReaders();
   const Time first = events.front().stamp;
+  spdlog::info("replaying {} samples from data time {:.3f} s at {}x", events.size(),
+               first.seconds(), options_.rate());
   const ReplayClock clock(first, std::chrono::steady_clock::now(), options_.rate());
   const Duration tick = Duration::Seconds(options_.clock_period_s());
   Time next_tick = first;

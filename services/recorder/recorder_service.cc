@@ -7,24 +7,30 @@
 #include <spdlog/spdlog.h>
 
 #include "common/dds/conversions.h"
+#include "common/io/unused_path.h"
 
 namespace mrslam {
 
 RecorderService::RecorderService(const RecorderOptions& options,
                                  const dds::Participant& participant)
     : options_(options),
+      output_(UnusedPath(options.output())),
       participant_(participant),
       robot_id_(options.dds().robot_id()),
       reactor_(participant),
       health_(participant, options.dds().topic_prefix(), robot_id_, "mrslam-recorder",
               Duration::Seconds(options.health_period_s())) {
-  const std::filesystem::path parent = std::filesystem::path(options.output()).parent_path();
+  if (output_ != options.output()) {
+    spdlog::warn("{} exists (an earlier run, or this recorder before a restart): recording to {}",
+                 options.output(), output_);
+  }
+  const std::filesystem::path parent = std::filesystem::path(output_).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
   io::RecordingHeader header;
   header.set_created_by("mrslam-recorder");
   header.set_source("DDS domain " + std::to_string(options.dds().domain_id()));
   header.set_robot_id(robot_id_);
-  const Status status = RecordingWriter::Open(options.output(), header, &writer_);
+  const Status status = RecordingWriter::Open(output_, header, &writer_);
   if (!status.ok()) throw std::runtime_error(status.message());
 
   std::vector<std::string> topics(options.topics().begin(), options.topics().end());
@@ -51,7 +57,7 @@ RecorderService::RecorderService(const RecorderOptions& options,
       throw std::runtime_error("topics: \"" + t + "\" cannot be recorded");
     }
   }
-  spdlog::info("recording {} topic(s) to {}", topics.size(), options.output());
+  spdlog::info("recording {} topic(s) to {}", topics.size(), output_);
   PublishHealth(true);
 }
 
@@ -104,8 +110,8 @@ void RecorderService::SpinOnce(Duration timeout) {
 void RecorderService::Run() {
   while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(100));
   const Status status = writer_->Close();
-  if (!status.ok()) spdlog::error("closing {}: {}", options_.output(), status.message());
-  spdlog::info("recorded {} samples to {}", recorded_, options_.output());
+  if (!status.ok()) spdlog::error("closing {}: {}", output_, status.message());
+  spdlog::info("recorded {} samples to {}", recorded_, output_);
   HealthReport report;
   report.state = ServiceState::kStopping;
   health_.MaybePublish(report, WallClockNow(), true);

@@ -35,6 +35,7 @@ class RecorderService {
   void PublishHealth(bool force);
 
   RecorderOptions options_;
+  std::string output_;  // options_.output(), or a numbered name if that exists
   const dds::Participant& participant_;
   std::string robot_id_;
   dds::Reactor reactor_;

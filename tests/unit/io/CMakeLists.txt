@@ -3,6 +3,7 @@
 # --- engineer sim ---
 mrslam_add_test(map_file_test SOURCES map_file_test.cc DEPS mrslam::map_file)
 mrslam_add_test(recording_test SOURCES recording_test.cc DEPS mrslam::recording ZLIB::ZLIB)
+mrslam_add_test(unused_path_test SOURCES unused_path_test.cc DEPS mrslam::recording)
 mrslam_add_test(carmen_writer_test SOURCES carmen_writer_test.cc
   DEPS mrslam::carmen_writer mrslam::carmen)
 # --- end engineer sim ---
