@@ -11,6 +11,9 @@ x-mrslam: &mrslam
     dockerfile: docker/Dockerfile
   volumes:
     - mrslam-data:/data
+  # A crashed service comes back on its own (the rig's kill test does this by hand): the map
+  # server reloads /data/map.lmap, the estimator resumes from its checkpoint.
+  restart: on-failure
 
 services:
   basestation-map-server:
@@ -39,7 +42,7 @@ services:
     command: >-
       mrslam-estimator --config deploy/config/estimator.pbtxt --domain 7
       --set dds.cyclone_config="file://deploy/cyclonedds/wheelchair.xml"
-      --trajectory /data/trajectory.txt
+      --trajectory /data/trajectory.txt --checkpoint /data/estimator.checkpoint
   wheelchair-acquisition:
     <<: *mrslam
     network_mode: "service:wheelchair-line-extractor"

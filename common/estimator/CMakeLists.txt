@@ -1,5 +1,5 @@
 mrslam_add_library(estimator
-  SOURCES slam_estimator.h slam_estimator.cc
-  PROTOS estimator_options.proto
+  SOURCES slam_estimator.h slam_estimator.cc estimator_checkpoint.h estimator_checkpoint.cc
+  PROTOS estimator_options.proto estimator_checkpoint.proto
   DEPS mrslam::slam mrslam::fusion mrslam::motion mrslam::lines mrslam::map mrslam::sensor
     mrslam::config)

@@ -57,7 +57,7 @@ FastSlam::FastSlam(const FastSlamOptions& options, const LineMap* known_map)
   pose_options_.sigma_theta = DegToRad(options.line_sigma_theta_deg());
   pose_options_.fuse_prior = true;
   slam_ = options.filter() != FastSlamOptions::MCL;
-  if (!slam_) {
+  if (known_map) {  // MCL's fixed map, or the map a resumed SLAM run starts from
     LandmarkStore store(options.grid_cell_m());
     for (const MapLandmark& m : known_map->landmarks) {
       LineLandmark landmark;
@@ -69,6 +69,7 @@ FastSlam::FastSlam(const FastSlamOptions& options, const LineMap* known_map)
       landmark.hits = m.hits;
       landmark.misses = m.misses;
       store.Add(landmark);
+      first_landmark_id_ = std::max(first_landmark_id_, m.id + 1);
     }
     known_map_ = std::make_shared<const LandmarkStore>(std::move(store));
   }
@@ -89,7 +90,10 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
                       map_from_robot.theta + sigma_theta * normal(rng_));
     }
     p.log_weight = 0.0;
-    p.map = slam_ ? std::make_shared<LandmarkStore>(options_.grid_cell_m()) : known_map_;
+    // Every particle starts from the known map; SLAM copies it on its first write (the
+    // store shares its chunks), MCL never does.
+    p.map = known_map_ ? known_map_ : std::make_shared<LandmarkStore>(options_.grid_cell_m());
+    p.next_landmark_id = first_landmark_id_;
     p.node = sigma_xy > 0.0 || sigma_theta > 0.0
                  ? std::make_shared<PathNode>(stamp, p.pose, nullptr)
                  : root;

@@ -62,7 +62,9 @@ struct UpdateResult {
 
 class FastSlam {
  public:
-  // Validates the options (CheckOptions) and, for MCL, needs `known_map` (copied).
+  // Validates the options (CheckOptions) and, for MCL, needs `known_map` (copied). For
+  // FastSLAM 1.0/2.0 `known_map`, when given, is the map every particle starts from (a run
+  // resumed after a restart), updated and extended from there.
   static std::unique_ptr<FastSlam> Create(const FastSlamOptions& options,
                                           const LineMap* known_map, Status* status);
 
@@ -144,6 +146,7 @@ class FastSlam {
   PoseFromLinesOptions pose_options_;
   bool slam_ = true;  // false for MCL: the map is fixed
   std::shared_ptr<const LandmarkStore> known_map_;
+  uint64_t first_landmark_id_ = 1;  // after the known map's ids
   std::mt19937_64 rng_;
   std::vector<Particle> particles_;
   bool initialized_ = false;

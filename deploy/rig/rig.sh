@@ -8,10 +8,14 @@
 #
 #   deploy/rig/rig.sh up | down
 #   deploy/rig/rig.sh run [--rate X] [--out DIR] [--unicast] [--cut-at S --cut-for S]
+#                         [--kill-each S]
 #
 # `run` sets the rig up, runs the simulated loop to the end, optionally cuts the link
-# (ip link set wc0 down) at data-independent wall time S for S seconds, stops every
-# process cleanly and tears the rig down; outputs and logs go to OUT (default out/rig).
+# (ip link set wc0 down) at data-independent wall time S for S seconds, or kills each
+# service in turn with SIGKILL every S seconds and restarts it a second later (the
+# estimator resumes from its checkpoint, the acquisition where its replay was), stops
+# every process cleanly and tears the rig down; outputs and logs go to OUT (default
+# out/rig).
 # Needs root (ip netns). RIG_PREFIX (default "") prefixes the namespace names so that
 # parallel runs do not collide.
 set -euo pipefail
@@ -48,7 +52,7 @@ down() {
 }
 
 run() {
-  local rate=10 out=out/rig variant="" cut_at="" cut_for=10 domain=7
+  local rate=10 out=out/rig variant="" cut_at="" cut_for=10 domain=7 kill_every=""
   while [[ $# -gt 0 ]]; do
     case "$1" in
       --rate) rate="$2"; shift ;;
@@ -56,6 +60,7 @@ run() {
       --unicast) variant="-unicast" ;;
       --cut-at) cut_at="$2"; shift ;;
       --cut-for) cut_for="$2"; shift ;;
+      --kill-each) kill_every="$2"; shift ;;
       --domain) domain="$2"; shift ;;
       *) echo "rig.sh run: unknown argument $1" >&2; exit 2 ;;
     esac
@@ -66,30 +71,47 @@ run() {
     [[ -x $bin/$b ]] || { echo "rig.sh: $bin/$b missing: build first" >&2; exit 1; }
   done
   mkdir -p "$out/logs"
-  rm -f "$out"/map.lmap "$out"/run.rec "$out"/trajectory.txt
+  rm -f "$out"/map.lmap "$out"/run*.rec "$out"/trajectory.txt "$out"/online.txt \
+    "$out"/estimator.checkpoint* "$out"/logs/*.log
   up
-  local pids=()
-  trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done; down' EXIT
+  declare -gA pid=() starts=()
+  trap 'for p in "${pid[@]}"; do kill -KILL "$p" 2>/dev/null || true; done; down' EXIT
   local wc_cfg="file://$PWD/deploy/cyclonedds/wheelchair$variant.xml"
   local bs_cfg="file://$PWD/deploy/cyclonedds/basestation$variant.xml"
-  start() {  # start NS CONFIG NAME ARGS...
-    local ns=$1 cfg=$2 name=$3; shift 3
+  # start NAME [EXTRA ARGS...]: the first start logs to logs/NAME.log, a restart to
+  # logs/NAME.2.log, ...
+  start() {
+    local name=$1; shift
+    local ns=$WC cfg=$wc_cfg
+    case $name in
+      mrslam-map-server) ns=$BS cfg=$bs_cfg; set -- --config deploy/config/map_server.pbtxt \
+          --map "$out/map.lmap" --svg "$out/map.svg" "$@" ;;
+      mrslam-recorder) ns=$BS cfg=$bs_cfg; set -- --config deploy/config/recorder.pbtxt \
+          --out "$out/run.rec" "$@" ;;
+      mrslam-line-extractor) set -- --config deploy/config/line_extractor.pbtxt "$@" ;;
+      # The checkpoint lets a restarted estimator resume in the same map frame.
+      mrslam-estimator) set -- --config deploy/config/estimator.pbtxt \
+          --trajectory "$out/trajectory.txt" --checkpoint "$out/estimator.checkpoint" \
+          --set "online_trajectory_out=\"$out/online.txt\"" "$@" ;;
+      mrslam-acquisition) set -- --config deploy/config/acquisition.pbtxt sim --rate "$rate" \
+          --set "truth_out=\"$out/truth.txt\"" "$@" ;;
+    esac
+    local n=$(( ${starts[$name]:-0} + 1 ))
+    starts[$name]=$n
+    local log="$out/logs/$name.log"
+    [[ $n -gt 1 ]] && log="$out/logs/$name.$n.log"
     ip netns exec "$ns" "$bin/$name" --domain "$domain" --set "dds.cyclone_config=\"$cfg\"" \
-      "$@" >"$out/logs/$name.log" 2>&1 &
-    pids+=($!)
+      "$@" >"$log" 2>&1 &
+    pid[$name]=$!
   }
-  start "$BS" "$bs_cfg" mrslam-map-server --config deploy/config/map_server.pbtxt \
-    --map "$out/map.lmap" --svg "$out/map.svg"
-  start "$BS" "$bs_cfg" mrslam-recorder --config deploy/config/recorder.pbtxt --out "$out/run.rec"
-  start "$WC" "$wc_cfg" mrslam-line-extractor --config deploy/config/line_extractor.pbtxt
-  start "$WC" "$wc_cfg" mrslam-estimator --config deploy/config/estimator.pbtxt \
-    --trajectory "$out/trajectory.txt"
+  for name in mrslam-map-server mrslam-recorder mrslam-line-extractor mrslam-estimator; do
+    start "$name"
+  done
   sleep 2
-  ip netns exec "$WC" "$bin/mrslam-acquisition" --domain "$domain" \
-    --set "dds.cyclone_config=\"$wc_cfg\"" --config deploy/config/acquisition.pbtxt sim \
-    --rate "$rate" --set "truth_out=\"$out/truth.txt\"" >"$out/logs/mrslam-acquisition.log" 2>&1 &
-  local acquisition=$!
-  pids+=($acquisition)
+  start mrslam-acquisition
+  local replay_start
+  replay_start=$(replay_started "$out/logs/mrslam-acquisition.log")
+  local offset=0
   if [[ -n "$cut_at" ]]; then
     sleep "$cut_at"
     echo "rig.sh: cutting the link for ${cut_for} s"
@@ -99,15 +121,54 @@ run() {
     ip -n "$WC" route replace 224.0.0.0/4 dev "$WC_IF"
     echo "rig.sh: link restored"
   fi
-  wait "$acquisition" || true
+  if [[ -n "$kill_every" ]]; then
+    for name in mrslam-map-server mrslam-recorder mrslam-line-extractor mrslam-estimator \
+                mrslam-acquisition; do
+      sleep "$kill_every"
+      kill -KILL "${pid[$name]}" 2>/dev/null || true
+      wait "${pid[$name]}" 2>/dev/null || true
+      echo "rig.sh: killed $name (SIGKILL)"
+      sleep 1
+      local alive=0 others=0 other
+      for other in "${!pid[@]}"; do
+        [[ $other == "$name" ]] && continue
+        others=$((others + 1))
+        if kill -0 "${pid[$other]}" 2>/dev/null; then alive=$((alive + 1)); else
+          echo "rig.sh: $other stopped while $name was down"; fi
+      done
+      echo "rig.sh: while $name was down, $alive of $others others kept running"
+      if [[ $name == mrslam-acquisition ]]; then
+        # Resume the replay where it was, as a sensor driver coming back would: skip the
+        # data already published (its data time ran at rate x wall time since it began).
+        offset=$(awk -v o="$offset" -v a="$replay_start" -v b="$(date +%s.%N)" -v r="$rate" \
+          'BEGIN { printf "%.3f", o + (b - a - 1) * r }')
+        start "$name" --start-offset "$offset"
+        replay_start=$(replay_started "$out/logs/$name.${starts[$name]}.log")
+      else
+        start "$name"
+      fi
+      echo "rig.sh: restarted $name"
+    done
+  fi
+  wait "${pid[mrslam-acquisition]}" || true
   # Let the base station catch up with the last map update before stopping.
   sleep 2
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do
+  for p in "${pid[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for p in "${pid[@]}"; do
     for _ in $(seq 100); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
   done
-  pids=()
+  pid=()
   echo "rig.sh: outputs in $out/ (map.lmap and run.rec on the base station, trajectory.txt on the wheelchair)"
+}
+
+# replay_started LOG: waits (up to 30 s) for the acquisition to start its replay and prints
+# the wall time it did, in s.
+replay_started() {
+  for _ in $(seq 300); do
+    grep -q "replaying .* samples from data time" "$1" 2>/dev/null && break
+    sleep 0.1
+  done
+  date +%s.%N
 }
 
 case "${1:-}" in

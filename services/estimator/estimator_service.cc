@@ -1,9 +1,13 @@
 #include "services/estimator/estimator_service.h"
 
 #include <chrono>
+#include <filesystem>
+#include <sstream>
 
 #include "common/dds/conversions.h"
 #include "common/eval/trajectory.h"
+#include "common/geometry/angle.h"
+#include "common/io/atomic_file.h"
 
 namespace mrslam {
 namespace {
@@ -57,16 +61,17 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
   reactor_.OnData(clock_reader_,
                   [this](const mrslam_Clock& m, const dds_sample_info_t&) { OnClock(m); });
   if (!options.online_trajectory_out().empty()) {
-    online_trajectory_.open(options.online_trajectory_out());
+    online_trajectory_.open(options.online_trajectory_out(), std::ios::app);
     if (!online_trajectory_) {
       throw std::runtime_error(options.online_trajectory_out() + ": cannot write");
     }
   }
-  if (mcl_) {
+  LoadCheckpoint();
+  if (mcl_ || resume_from_) {
     map_reader_.emplace(participant, map_topic_, robot_id_);
     reactor_.OnData(*map_reader_,
                     [this](const mrslam_LineMap& m, const dds_sample_info_t&) { OnMap(m); });
-    spdlog::info("MCL: waiting for the known map on {}", map_topic_.name());
+    if (mcl_) spdlog::info("MCL: waiting for the known map on {}", map_topic_.name());
   } else {
     StartEstimator(nullptr);
   }
@@ -95,12 +100,89 @@ void EstimatorService::WatchInput(dds::Reader<T>& reader, const char* topic) {
 }
 
 void EstimatorService::StartEstimator(const LineMap* known_map) {
+  EstimatorOptions options = options_.estimator();
+  if (resume_from_) {
+    const std::optional<Pose2D> odom_now =
+        latest_odometry_ ? latest_odometry_->odom_from_robot : std::nullopt;
+    const Pose2D start = ResumePose(*resume_from_, odom_now);
+    options.set_initial_x_m(start.x);
+    options.set_initial_y_m(start.y);
+    options.set_initial_theta_deg(RadToDeg(start.theta));
+    map_version_ = std::max(resume_from_->map_version, known_map ? known_map->version : 0);
+    spdlog::info("resumed at ({:.3f}, {:.3f}, {:.1f} deg){} on {}", start.x, start.y,
+                 RadToDeg(start.theta), odom_now ? ", the odometry since the checkpoint added" : "",
+                 known_map ? "map version " + std::to_string(known_map->version) + " (" +
+                                 std::to_string(known_map->landmarks.size()) + " landmarks)"
+                           : std::string("an empty map"));
+  }
   Status status;
-  estimator_ = SlamEstimator::Create(options_.estimator(), known_map, &status);
+  estimator_ = SlamEstimator::Create(options, known_map, &status);
   if (!estimator_) throw std::runtime_error("estimator: " + status.message());
   estimator_->SetPoseCallback([this](const PoseEstimate& pose) { OnPose(pose); });
   estimator_->SetUpdateCallback(
       [this](const LineScan& scan, const slam::UpdateResult& r) { OnUpdate(scan, r); });
+  // The odometry sample the resumed pose was bridged to starts the increments.
+  if (resume_from_ && latest_odometry_) (void)estimator_->AddOdometry(*latest_odometry_);
+  resume_from_.reset();
+  latest_odometry_.reset();
+}
+
+void EstimatorService::MaybeResume(const LineMap* served_map) {
+  if (!resume_from_ || estimator_) return;
+  // The odometry pose now is what carries the saved pose over the time we were down.
+  if (resume_from_->odom_from_robot && !latest_odometry_) return;
+  if (served_map) {
+    StartEstimator(served_map);
+  } else if (!mcl_ && std::chrono::steady_clock::now() >= resume_deadline_) {
+    spdlog::warn("no map on {} within {} s: resuming on an empty map", map_topic_.name(),
+                 options_.resume_map_wait_s());
+    StartEstimator(nullptr);
+  }
+}
+
+void EstimatorService::LoadCheckpoint() {
+  const std::string& path = options_.checkpoint_file();
+  if (path.empty() || !std::filesystem::exists(path)) return;
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EstimatorCheckpoint checkpoint;
+  const Status status = in ? DecodeEstimatorCheckpoint(text.str(), &checkpoint)
+                           : Status::Error("cannot read it");
+  if (!status.ok()) {
+    std::error_code ignored;
+    std::filesystem::rename(path, path + ".corrupt", ignored);
+    spdlog::error("checkpoint {}: {}: kept as {}.corrupt; starting afresh", path,
+                  status.message(), path);
+    return;
+  }
+  resume_from_ = checkpoint;
+  resume_deadline_ = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(options_.resume_map_wait_s()));
+  spdlog::info("resuming from checkpoint {} (data time {:.3f} s, map version {}): waiting for "
+               "the odometry and up to {} s for the map on {}",
+               path, checkpoint.stamp.seconds(), checkpoint.map_version,
+               options_.resume_map_wait_s(), map_topic_.name());
+}
+
+void EstimatorService::SaveCheckpoint(const PoseEstimate& pose) {
+  EstimatorCheckpoint checkpoint;
+  checkpoint.stamp = pose.stamp;
+  checkpoint.map_from_robot = pose.map_from_robot;
+  checkpoint.map_version = map_version_;
+  // The odometry pose at the estimate's stamp: interpolated between the samples around
+  // it, or the newest one when the estimate is ahead of the odometry (fused on arrival).
+  checkpoint.odom_from_robot =
+      eval::PoseAt(recent_odometry_poses_, pose.stamp, Duration::Milliseconds(500));
+  if (!checkpoint.odom_from_robot && !recent_odometry_poses_.empty() &&
+      pose.stamp >= recent_odometry_poses_.back().stamp) {
+    checkpoint.odom_from_robot = recent_odometry_poses_.back().pose;
+  }
+  const Status status =
+      WriteFileAtomically(options_.checkpoint_file(), EncodeEstimatorCheckpoint(checkpoint));
+  if (!status.ok()) warnings_.Warn("checkpoint", "checkpoint: " + status.message());
+  last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
 bool EstimatorService::AcceptStamp(const char* topic, Time stamp) {
@@ -113,9 +195,11 @@ bool EstimatorService::AcceptStamp(const char* topic, Time stamp) {
       return false;
     }
   }
-  if (!estimator_) {  // MCL before its map
+  if (!estimator_) {  // MCL before its map, or resuming
     monitor_.OnDropped(topic);
-    warnings_.Warn("no map", std::string(topic) + ": dropped: no known map yet");
+    warnings_.Warn("no map", std::string(topic) + (resume_from_
+                                                       ? ": dropped: waiting to resume"
+                                                       : ": dropped: no known map yet"));
     return false;
   }
   return true;
@@ -137,8 +221,22 @@ void EstimatorService::OnOdometry(const mrslam_WheelOdometry& msg) {
     warnings_.Warn("bad odometry", "dropped odometry: " + status.message());
     return;
   }
+  if (!estimator_ && resume_from_) {
+    monitor_.OnSample(kOdometry, sample.stamp);
+    if (sample.odom_from_robot) latest_odometry_ = sample;
+    MaybeResume(nullptr);
+    return;
+  }
   if (!AcceptStamp(kOdometry, sample.stamp)) return;
   monitor_.OnSample(kOdometry, sample.stamp);
+  if (sample.odom_from_robot && !options_.checkpoint_file().empty() &&
+      (recent_odometry_poses_.empty() || sample.stamp > recent_odometry_poses_.back().stamp)) {
+    recent_odometry_poses_.push_back({sample.stamp, *sample.odom_from_robot});
+    if (recent_odometry_poses_.size() > 256) {
+      recent_odometry_poses_.erase(recent_odometry_poses_.begin(),
+                                   recent_odometry_poses_.begin() + 128);
+    }
+  }
   status = estimator_->AddOdometry(sample);
   if (!status.ok()) {
     monitor_.OnLate(kOdometry);
@@ -195,11 +293,16 @@ void EstimatorService::OnClock(const mrslam_Clock& msg) {
 }
 
 void EstimatorService::OnMap(const mrslam_LineMap& msg) {
-  if (estimator_) return;  // MCL keeps the first map it localizes on
+  if (estimator_) return;  // MCL keeps the first map it localizes on; a resume, the first
   LineMap map;
   const Status status = dds::FromIdl(msg, &map);
   if (!status.ok()) {
     spdlog::error("mrslam/map: {}", status.message());
+    return;
+  }
+  if (resume_from_) {
+    served_map_ = std::move(map);
+    MaybeResume(&*served_map_);
     return;
   }
   spdlog::info("MCL: known map version {} with {} landmarks", map.version, map.landmarks.size());
@@ -216,6 +319,11 @@ void EstimatorService::OnPose(const PoseEstimate& pose) {
   if (pose.kind == PoseKind::kUpdated && online_trajectory_.is_open()) {
     eval::WriteTrajectory({{pose.stamp, pose.map_from_robot}}, online_trajectory_);
     online_trajectory_.flush();
+  }
+  if (pose.kind == PoseKind::kUpdated && !options_.checkpoint_file().empty() &&
+      std::chrono::steady_clock::now() - last_checkpoint_ >=
+          std::chrono::duration<double>(options_.checkpoint_period_s())) {
+    SaveCheckpoint(pose);
   }
 }
 
@@ -250,7 +358,8 @@ void EstimatorService::PublishHealth(bool force) {
                       "odometry hold past its horizon: pose held";
   } else if (!estimator_) {
     report.state = ServiceState::kDegraded;
-    report.message += std::string(report.message.empty() ? "" : "; ") + "waiting for the map";
+    report.message += std::string(report.message.empty() ? "" : "; ") +
+                      (resume_from_ ? "resuming from the checkpoint" : "waiting for the map");
   }
   report.inputs = monitor_.Inputs();
   // The compute a line scan costs here (predictions to its stamp and the update).
@@ -277,6 +386,7 @@ void EstimatorService::SpinOnce(Duration timeout) {
     data_time_ = now;
     estimator_->AdvanceTo(now);
   }
+  MaybeResume(served_map_ ? &*served_map_ : nullptr);
   PublishHealth(false);
 }
 
@@ -299,6 +409,7 @@ void EstimatorService::Run() {
   while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(50));
   if (estimator_) estimator_->Flush();
   WriteTrajectory();
+  if (!options_.checkpoint_file().empty() && last_pose_) SaveCheckpoint(*last_pose_);
   spdlog::info("published {} poses and map version {}", poses_published_, map_version_);
   HealthReport report;
   report.state = ServiceState::kStopping;

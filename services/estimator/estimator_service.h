@@ -1,6 +1,7 @@
 #ifndef MRSLAM_SERVICES_ESTIMATOR_ESTIMATOR_SERVICE_H_
 #define MRSLAM_SERVICES_ESTIMATOR_ESTIMATOR_SERVICE_H_
 
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -8,7 +9,9 @@
 #include "common/dds/participant.h"
 #include "common/dds/reactor.h"
 #include "common/dds/typed_entities.h"
+#include "common/estimator/estimator_checkpoint.h"
 #include "common/estimator/slam_estimator.h"
+#include "common/eval/trajectory.h"
 #include "common/health/input_monitor.h"
 #include "common/health/latency_tracker.h"
 #include "common/logging/logging.h"
@@ -22,7 +25,9 @@ namespace mrslam {
 // the same class `mrslam slam` runs offline — and publishes what it produces: a pose at
 // least every Ts (predicted, or updated at a scan's stamp), the best map after updates,
 // and its health (per input: last stamp, deadline misses, late and dropped samples;
-// n_eff, update time). MCL waits for mrslam/map before it starts.
+// n_eff, update time). MCL waits for mrslam/map before it starts. With a checkpoint file
+// it saves its estimate as it goes and, restarted, resumes from it in the same map frame,
+// on the map server's map (estimator_service_options.proto).
 class EstimatorService {
  public:
   EstimatorService(const EstimatorServiceOptions& options, const dds::Participant& participant);
@@ -49,6 +54,10 @@ class EstimatorService {
   void PublishHealth(bool force);
   void WriteTrajectory();
   void StartEstimator(const LineMap* known_map);
+  // Resuming: starts once the map server's map came, or its wait is over.
+  void MaybeResume(const LineMap* served_map);
+  void LoadCheckpoint();
+  void SaveCheckpoint(const PoseEstimate& pose);
   template <typename T>
   void WatchInput(dds::Reader<T>& reader, const char* topic);
 
@@ -84,6 +93,13 @@ class EstimatorService {
   uint64_t updates_ = 0;
   uint64_t map_version_ = 0;
   std::vector<mrslam_Landmark> landmark_storage_;
+  // Checkpoint and resume.
+  std::optional<EstimatorCheckpoint> resume_from_;
+  std::optional<LineMap> served_map_;
+  std::chrono::steady_clock::time_point resume_deadline_;
+  std::optional<OdometrySample> latest_odometry_;  // with a pose, while waiting to resume
+  eval::Trajectory recent_odometry_poses_;        // to pair an estimate with its odometry
+  std::chrono::steady_clock::time_point last_checkpoint_;
 };
 
 }  // namespace mrslam

@@ -4,6 +4,7 @@
 
 int main(int argc, char** argv) {
   std::string trajectory;
+  std::string checkpoint;
   return mrslam::RunService<mrslam::EstimatorService, mrslam::EstimatorServiceOptions>(
       "mrslam-estimator",
       "Multirate asynchronous FastSLAM 1.0/2.0 or MCL: odometry, gyro, lines in; pose, map out",
@@ -11,9 +12,12 @@ int main(int argc, char** argv) {
       [&](CLI::App& app) {
         app.add_option("--trajectory", trajectory,
                        "write the best particle's whole path here on shutdown");
+        app.add_option("--checkpoint", checkpoint,
+                       "save the estimate here while running; resume from it on start");
       },
       [&](mrslam::EstimatorServiceOptions* options) {
         if (!trajectory.empty()) options->set_trajectory_out(trajectory);
+        if (!checkpoint.empty()) options->set_checkpoint_file(checkpoint);
         return mrslam::Status::Ok();
       });
 }

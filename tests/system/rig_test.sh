@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # System test of the two-host rig (deploy/rig/rig.sh): wheelchair and base station in
 # their own network namespaces. Checks that the base station holds the map and the poses,
-# and that after a 10 s cut of the link the wheelchair has kept estimating and the base
-# station has caught up with the latest map. Exit 77 (ctest: skipped) without root or
-# ip netns, saying why.
-#   rig_test.sh multicast|unicast
+# and (multicast) that after a 10 s cut of the link the wheelchair has kept estimating and
+# the base station has caught up with the latest map; (kill) that with each service in
+# turn SIGKILLed and restarted nothing else stops, the map server reloads its saved map,
+# the estimator resumes in the same map frame and the run ends with the latest map on the
+# base station. Exit 77 (ctest: skipped) without root or ip netns, saying why.
+#   rig_test.sh multicast|unicast|kill
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 variant=${1:-multicast}
@@ -19,11 +21,42 @@ out=$(mktemp -d /tmp/rig_test.XXXXXX)
 args=(--rate 10 --out "$out")
 [[ $variant == unicast ]] && args+=(--unicast)
 [[ $variant == multicast ]] && args+=(--cut-at 6 --cut-for 10)
+# At 5x the loop lasts about 43 s: a kill every 6 s, the last (acquisition) at about 30 s.
+[[ $variant == kill ]] && args=(--rate 5 --out "$out" --kill-each 6)
 export RIG_PREFIX=t${variant:0:1}
-deploy/rig/rig.sh run "${args[@]}" || { echo "FAIL: rig.sh run failed"; exit 1; }
+deploy/rig/rig.sh run "${args[@]}" | tee "$out/rig.out" || { echo "FAIL: rig.sh run failed"; exit 1; }
 
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+if [[ $variant == kill ]]; then
+  logs=$out/logs
+  for s in mrslam-map-server mrslam-recorder mrslam-line-extractor mrslam-estimator mrslam-acquisition; do
+    check "$s was killed and restarted" "grep -q 'restarted $s' $out/rig.out && [[ -s $logs/$s.2.log ]]"
+    check "while $s was down, the 4 others kept running" \
+      "grep -q 'while $s was down, 4 of 4 others kept running' $out/rig.out"
+  done
+  check "the restarted map server reloaded its saved map" \
+    "grep -Eq 'loaded .*map.lmap \\(version [1-9]' $logs/mrslam-map-server.2.log"
+  check "the restarted estimator resumed from its checkpoint on the served map" \
+    "grep -Eq 'resumed at .* on map version [1-9]' $logs/mrslam-estimator.2.log"
+  check "the restarted acquisition resumed its replay past the start" \
+    "grep -Eq 'replaying [0-9]+ samples from data time [1-9]' $logs/mrslam-acquisition.2.log"
+  published=$(grep -o 'map version [0-9]*' "$logs/mrslam-estimator.2.log" | tail -1 | grep -o '[0-9]*$')
+  served=$(grep -o 'map version [0-9]* (' "$logs/mrslam-map-server.2.log" | grep -o '[0-9]*' | tail -1)
+  check "the base station has the latest map (version ${served:-none} of ${published:-none})" \
+    "[[ -n '$published' && '$served' == '$published' ]]"
+  # One trajectory across the restart (the estimator appends to online.txt), in one map
+  # frame: its error against the simulator's truth stays that of an undisturbed run
+  # (about 0.1 m) rather than the metres of a restart at the origin.
+  ate=$("${MRSLAM_BIN:-build/bin}/mrslam" eval --trajectory "$out/online.txt" --truth "$out/truth.txt" 2>&1 |
+    grep -Eo 'ate_rmse_m [0-9.]+' | grep -Eo '[0-9.]+$' | head -1)
+  check "one trajectory across the restarts, ATE ${ate:-none} m below 0.5 m" \
+    "[[ -n '$ate' ]] && awk -v a='$ate' 'BEGIN { exit !(a < 0.5) }'"
+  check "both recordings are kept (run.rec and run.1.rec)" "[[ -s $out/run.rec && -s $out/run.1.rec ]]"
+  check "every process stopped cleanly" "! grep -l 'critical' $logs/*.log"
+  [[ $fail -eq 0 ]] && rm -rf "$out" || echo "logs in $out"
+  exit $fail
+fi
 scans=$(wc -l <"$out/truth.txt")
 rows=$(wc -l <"$out/trajectory.txt" 2>/dev/null || echo 0)
 published=$(grep -o 'map version [0-9]*' "$out/logs/mrslam-estimator.log" | grep -o '[0-9]*$')
