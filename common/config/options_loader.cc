@@ -203,4 +203,14 @@ Status CheckOptions(const Message& options) {
   return Status::Error(joined);
 }
 
+std::string ProtoMessageHeader(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  const std::string key = "# proto-message: ";
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+    if (line.rfind(key, 0) == 0) return line.substr(key.size());
+  }
+  return "";
+}
+
 }  // namespace mrslam

@@ -24,6 +24,11 @@ Status ParseOptionsText(const std::string& text, const std::string& source_name,
 // Reads the file at `path` and parses it as above, then validates the result.
 Status LoadOptionsFile(const std::string& path, google::protobuf::Message* options);
 
+// The message a file says it holds in its "# proto-message: pkg.Name" header comment
+// (among the comment lines at the top, as the protobuf text format convention writes
+// it); "" when it has none or cannot be read.
+std::string ProtoMessageHeader(const std::string& path);
+
 // Applies one command-line override "field.sub_field=value" (a value as text format
 // writes it: 12, 0.5, true, NAME, "text"). Then validate.
 Status ApplyOptionOverride(const std::string& assignment, google::protobuf::Message* options);

@@ -33,6 +33,9 @@ SlamEstimator::SlamEstimator(const EstimatorOptions& options)
       extractor_(options.extraction()) {}
 
 Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
+  if (!first_odometry_pose_ && odometry.odom_from_robot) {
+    first_odometry_pose_ = odometry.odom_from_robot;
+  }
   Status why;
   const std::optional<VelocitySample> v = odometry_velocity_.Add(odometry, &why);
   if (!v) {
@@ -49,11 +52,17 @@ Status SlamEstimator::AddGyro(const YawRateSample& gyro) {
   return scheduler_->AddInput(gyro_stream_, gyro.stamp, gyro.seq, rate);
 }
 
-Status SlamEstimator::AddLines(LineScan lines) { return scheduler_->AddMeasurement(lines_stream_, std::move(lines)); }
+Status SlamEstimator::AddLines(LineScan lines, const LaserScan* scan) {
+  // Queued first: the measurement may be fused (ON_ARRIVAL) inside AddMeasurement.
+  if (scan) scans_awaiting_fusion_.push_back(*scan);
+  Status status = scheduler_->AddMeasurement(lines_stream_, std::move(lines));
+  if (!status.ok() && scan) scans_awaiting_fusion_.pop_back();
+  return status;
+}
 
 Status SlamEstimator::AddScan(const LaserScan& scan) {
   extractor_.Extract(scan, &extracted_);
-  return AddLines(extracted_);
+  return AddLines(extracted_, &scan);
 }
 
 void SlamEstimator::AdvanceTo(Time now) { scheduler_->AdvanceTo(now); }
@@ -61,6 +70,10 @@ void SlamEstimator::Flush() { scheduler_->Flush(); }
 
 void SlamEstimator::EnsureInitialized(Time stamp) {
   if (filter_->initialized()) return;
+  if (options_.initial_pose_from_odometry() && first_odometry_pose_) {
+    filter_->Initialize(stamp, *first_odometry_pose_);
+    return;
+  }
   filter_->Initialize(stamp, Pose2D(options_.initial_x_m(), options_.initial_y_m(),
                                     DegToRad(options_.initial_theta_deg())));
 }
@@ -96,7 +109,17 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
 
 void SlamEstimator::Update(int /*stream*/, const LineScan& scan) {
   EnsureInitialized(scan.stamp);
-  const slam::UpdateResult result = filter_->Update(scan);
+  // The raw scan of these lines, if AddScan gave it (scans are fused in order).
+  while (!scans_awaiting_fusion_.empty() && scans_awaiting_fusion_.front().stamp < scan.stamp) {
+    scans_awaiting_fusion_.pop_front();
+  }
+  const LaserScan* raw = nullptr;
+  if (!scans_awaiting_fusion_.empty() && scans_awaiting_fusion_.front().stamp == scan.stamp &&
+      scans_awaiting_fusion_.front().seq == scan.scan_seq) {
+    raw = &scans_awaiting_fusion_.front();
+  }
+  const slam::UpdateResult result = filter_->Update(scan, raw);
+  if (raw) scans_awaiting_fusion_.pop_front();
   if (on_update_) on_update_(scan, result);
   Emit(PoseKind::kUpdated);
 }

@@ -15,6 +15,7 @@
 // (degraded: the pose is held, no motion is invented).
 // No I/O, no clock; thread-compatible.
 
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -36,8 +37,8 @@ class SlamEstimator : private MultirateFilter {
   using PoseCallback = std::function<void(const PoseEstimate&)>;
   using UpdateCallback = std::function<void(const LineScan&, const slam::UpdateResult&)>;
 
-  // `known_map` is required for MCL and ignored otherwise. nullptr with `status` set when
-  // the options are invalid.
+  // `known_map` is required for MCL; for FastSLAM it is the map to start from (a resumed
+  // run), or nullptr. nullptr with `status` set when the options are invalid.
   static std::unique_ptr<SlamEstimator> Create(const EstimatorOptions& options,
                                                const LineMap* known_map, Status* status);
 
@@ -48,8 +49,11 @@ class SlamEstimator : private MultirateFilter {
   // (late, duplicate, not finite, no usable field) returns why and changes nothing.
   Status AddOdometry(const OdometrySample& odometry);
   Status AddGyro(const YawRateSample& gyro);
-  Status AddLines(LineScan lines);
-  // Extracts the lines of `scan` (EstimatorOptions.extraction) and adds them.
+  // `scan`, when given, is the raw scan the lines come from: kept until they are fused, its
+  // beams tell which landmarks were occluded (the miss count, FastSlam::Update). Without
+  // it every landmark in range and in front counts as in view.
+  Status AddLines(LineScan lines, const LaserScan* scan = nullptr);
+  // Extracts the lines of `scan` (EstimatorOptions.extraction) and adds them with it.
   Status AddScan(const LaserScan& scan);
   // Data time has reached `now` (mrslam/clock, or the system clock live).
   void AdvanceTo(Time now);
@@ -83,6 +87,8 @@ class SlamEstimator : private MultirateFilter {
   UpdateCallback on_update_;
   uint64_t pose_seq_ = 0;
   uint64_t refused_odometry_ = 0;
+  std::optional<Pose2D> first_odometry_pose_;
+  std::deque<LaserScan> scans_awaiting_fusion_;  // from AddScan, oldest first
 };
 
 }  // namespace mrslam

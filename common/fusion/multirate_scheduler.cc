@@ -36,7 +36,8 @@ MultirateScheduler::MultirateScheduler(const SchedulerOptions& options, Multirat
       filter_(filter),
       single_rate_(options.rate_mode() == SchedulerOptions::SINGLE_RATE),
       period_(Duration::Seconds(options.prediction_period_s())),
-      max_lag_(Duration::Seconds(options.max_lag_s())) {}
+      max_lag_(Duration::Seconds(options.max_lag_s())),
+      unheard_grace_(Duration::Seconds(options.unheard_stream_grace_s())) {}
 
 std::optional<int> MultirateScheduler::AddInputStream(const std::string& name, int dimension,
                                                       Status* status, const HoldOptions* hold) {
@@ -136,6 +137,7 @@ Status MultirateScheduler::AddInput(int stream, Time stamp, uint64_t seq,
   const Admission admission = Admit(stream, stamp, seq, &value, &why);
   if (admission == Admission::kRefused) return why;
   if (!s.last_stamp || stamp > *s.last_stamp) s.last_stamp = stamp;
+  if (!first_seen_) first_seen_ = stamp;
   if (!newest_seen_ || stamp > *newest_seen_) newest_seen_ = stamp;
   if (admission == Admission::kQueue) {
     Event event;
@@ -173,6 +175,7 @@ Status MultirateScheduler::AddMeasurement(int stream, LineScan scan) {
   std::push_heap(heap_.begin(), heap_.end(), &Later);
   ++s.accepted;
   if (!s.last_stamp || stamp > *s.last_stamp) s.last_stamp = stamp;
+  if (!first_seen_) first_seen_ = stamp;
   if (!newest_seen_ || stamp > *newest_seen_) newest_seen_ = stamp;
   Dispatch();
   return Status::Ok();
@@ -199,7 +202,11 @@ bool MultirateScheduler::Released(Time t, int stream) const {
   for (int id = 0; id < static_cast<int>(stats_.streams.size()); ++id) {
     if (id == stream) continue;
     const std::optional<Time>& last = stats_.streams[id].last_stamp;
-    if (!last) return false;
+    if (!last) {
+      // Not heard from since the start: waited on only during the grace period.
+      if (first_seen_ && newest_seen_ && *newest_seen_ - *first_seen_ > unheard_grace_) continue;
+      return false;
+    }
     if (*last > t) continue;
     if (*last == t && stream >= 0 && id > stream) continue;
     return false;

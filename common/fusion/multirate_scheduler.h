@@ -17,7 +17,8 @@
 // sample waits until its key is "released": some sample (or AdvanceTo clock tick) newer
 // than its stamp + max_lag has been seen, or, with streams_in_order, every other stream
 // has delivered a sample after it in key order (its own stream is in order, so it never
-// waits for its own next sample). Given the same samples, the calls on the filter are the
+// waits for its own next sample; a stream not heard from at all is waited on only for
+// unheard_stream_grace_s after the first sample). Given the same samples, the calls on the filter are the
 // same whatever the arrival interleaving, as long as no sample arrives after its stamp
 // was released (within the lag window).
 //
@@ -148,11 +149,13 @@ class MultirateScheduler {
   bool single_rate_;
   Duration period_;
   Duration max_lag_;
+  Duration unheard_grace_;
   std::vector<Stream> streams_;
   std::vector<Hold> holds_;  // by input index
   std::vector<HeldInput> held_;
   std::vector<Event> heap_;
   std::optional<Time> newest_seen_;
+  std::optional<Time> first_seen_;  // stamp of the first sample
   std::optional<Time> flushed_until_;
   std::optional<Time> released_until_;  // ON_ARRIVAL: the newest measurement's stamp
   std::optional<Time> filter_time_;

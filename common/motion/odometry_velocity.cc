@@ -85,6 +85,8 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
   out.v_w = {d / dt, phi / dt};
   if (options_.increment_stamp() == OdometryVelocityOptions::MIDPOINT) {
     out.stamp = *previous_stamp + (odometry.stamp - *previous_stamp) / 2;
+  } else if (options_.increment_stamp() == OdometryVelocityOptions::START) {
+    out.stamp = *previous_stamp;
   }
   return out;
 }

@@ -135,6 +135,16 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) c
     LineMeasurement in_laser;
     in_laser.line = CanonicalLine(f.rho, f.theta);
     in_laser.covariance = f.covariance + model_noise;
+    if (options_.line_noise_about_midpoint()) {
+      // Offset dw and turn da about the segment's midpoint (fastslam_options.proto), moved
+      // to the foot point: rho' = rho + dw + t da, theta' = theta + da, for the midpoint at
+      // t along the line.
+      const double t = AlongLine(in_laser.line, 0.5 * (f.first_point + f.last_point));
+      const double var_theta = sigma_theta * sigma_theta;
+      Eigen::Matrix2d noise;
+      noise << var_rho + t * t * var_theta, t * var_theta, t * var_theta, var_theta;
+      in_laser.covariance = f.covariance + noise;
+    }
     in_laser.first_point = f.first_point;
     in_laser.last_point = f.last_point;
     if (!std::isfinite(in_laser.line.rho) || !std::isfinite(in_laser.line.theta) ||

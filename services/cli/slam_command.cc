@@ -3,10 +3,11 @@
 //   --trajectory OUT [--map-out MAP] [--online]` (DESIGN.md contract), plus --period (Ts),
 // --lines-config, --set field=value overrides of the FastSLAM options and --stats-out.
 //
-// The log is replayed through the multirate scheduler (common/fusion): odometry becomes
-// (v, w) samples in a hold, the filter is predicted every Ts through it (multirate) or only
-// at the scans with a ZOH (single-rate), and each scan's lines are fused at the scan's own
-// stamp. `--filter odometry` writes the log's raw odometry at the scans instead (the
+// The log is replayed through SlamEstimator (common/estimator), the class the
+// mrslam-estimator service runs: odometry becomes (v, w) samples in a hold, the filter is
+// predicted every Ts through it (multirate) or only at the scans with a ZOH (single-rate),
+// and each scan's lines are fused at the scan's own stamp. --config takes the FastSLAM
+// options or the whole EstimatorOptions (scheduler, holds, extraction); flags override it. `--filter odometry` writes the log's raw odometry at the scans instead (the
 // dead-reckoning baseline any SLAM must beat).
 
 #include <unistd.h>
@@ -17,19 +18,14 @@
 #include <iostream>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "common/config/options_loader.h"
+#include "common/estimator/slam_estimator.h"
 #include "common/eval/trajectory.h"
-#include "common/fusion/multirate_scheduler.h"
 #include "common/holds/hold_factory.h"
 #include "common/io/carmen_reader.h"
 #include "common/io/map_file.h"
-#include "common/lines/line_extractor.h"
-#include "common/motion/arc_motion.h"
-#include "common/motion/odometry_velocity.h"
-#include "common/slam/fastslam.h"
 #include "services/cli/commands.h"
 
 namespace mrslam::cli {
@@ -39,15 +35,15 @@ struct SlamFlags {
   std::string log;
   std::string filter = "fastslam2";
   int particles = -1;  // -1: from the options
-  std::string rate_mode = "multi";
-  std::string hold = "lagrange1";
+  std::string rate_mode;  // empty: from the options (multi)
+  std::string hold;       // empty: from the options (lagrange1)
   std::string known_map;
   long long seed = -1;  // -1: from the options
   std::string config;
   std::string trajectory;
   std::string map_out;
   bool online = false;
-  double period_s = 0.1;
+  double period_s = -1;  // -1: from the options (0.1 s)
   std::string lines_config;
   std::vector<std::string> overrides;
   std::string stats_out;
@@ -67,59 +63,28 @@ bool BurstyStamps(const std::vector<OdometrySample>& odometry) {
   return short_steps * 10 > odometry.size();
 }
 
-// Drives FastSlam from the scheduler's calls.
-class SlamFilter : public MultirateFilter {
- public:
-  SlamFilter(slam::FastSlam* slam, const CarmenLog* log) : slam_(slam), log_(log) {
-    for (size_t i = 0; i < log->scans.size(); ++i) scan_index_[log->scans[i].seq] = i;
+// --config holds FastSlamOptions (deploy/config/fastslam.pbtxt) or the whole
+// EstimatorOptions, as its "# proto-message:" header says (FastSlamOptions without one).
+Status LoadSlamConfig(const std::string& path, EstimatorOptions* options) {
+  const std::string message = ProtoMessageHeader(path);
+  if (message == "mrslam.EstimatorOptions") return LoadOptionsFile(path, options);
+  if (message.empty() || message == "mrslam.slam.FastSlamOptions") {
+    return LoadOptionsFile(path, options->mutable_fastslam());
   }
+  return Status::Error(path + " holds a " + message +
+                       "; --config takes mrslam.slam.FastSlamOptions or mrslam.EstimatorOptions");
+}
 
-  void Predict(Time /*from*/, Time to, const std::vector<HeldInput>& inputs) override {
-    if (!slam_->initialized()) return;
-    Eigen::Vector2d v_w = Eigen::Vector2d::Zero();
-    if (!inputs.empty() && inputs[0].status != HoldStatus::kEmpty && inputs[0].value.size() >= 2) {
-      v_w = inputs[0].value.head<2>();
-    }
-    slam_->Predict(to, v_w);
+// The odometry pose of each laser line as a pose-only odometry sample at the scan's stamp.
+std::vector<OdometrySample> ScanOdometry(const CarmenLog& log) {
+  std::vector<OdometrySample> odometry(log.scans.size());
+  for (size_t i = 0; i < log.scans.size(); ++i) {
+    odometry[i].stamp = log.scans[i].stamp;
+    odometry[i].seq = i;
+    odometry[i].odom_from_robot = log.scan_odometry[i];
   }
-
-  void Update(int /*stream*/, const LineScan& lines) override {
-    const LaserScan* scan = nullptr;
-    Pose2D initial;
-    if (auto it = scan_index_.find(lines.scan_seq); it != scan_index_.end()) {
-      scan = &log_->scans[it->second];
-      initial = log_->scan_odometry[it->second];
-    }
-    if (!slam_->initialized()) {
-      // The map frame is the odometry frame at the first scan.
-      slam_->Initialize(lines.stamp, initial);
-    }
-    const slam::UpdateResult result = slam_->Update(lines, scan);
-    ++scans_done_;
-    if (result.fused) ++fused_;
-    if (online_) online_->push_back({lines.stamp, slam_->Estimate().map_from_robot});
-    if (stats_) {
-      std::fprintf(stats_, "%.6f %d %.2f %u %d %d %d %d %d\n", lines.stamp.seconds(),
-                   result.fused ? 1 : 0, result.n_eff, result.landmarks, result.lines_used,
-                   result.matched, result.new_landmarks, result.removed_landmarks,
-                   result.resampled ? 1 : 0);
-    }
-  }
-
-  void set_online(eval::Trajectory* online) { online_ = online; }
-  void set_stats(FILE* stats) { stats_ = stats; }
-  uint64_t scans_done() const { return scans_done_; }
-  uint64_t fused() const { return fused_; }
-
- private:
-  slam::FastSlam* slam_;
-  const CarmenLog* log_;
-  std::unordered_map<uint64_t, size_t> scan_index_;
-  eval::Trajectory* online_ = nullptr;
-  FILE* stats_ = nullptr;
-  uint64_t scans_done_ = 0;
-  uint64_t fused_ = 0;
-};
+  return odometry;
+}
 
 // "\rscans 1234/13631  412 scans/s  ETA 32 s" on a terminal, at most twice a second.
 class Progress {
@@ -168,42 +133,69 @@ int RunSlam(const SlamFlags& flags) {
     return 0;
   }
 
-  slam::FastSlamOptions options;
+  EstimatorOptions options;
   if (!flags.config.empty()) {
-    if (Status s = LoadOptionsFile(flags.config, &options); !s.ok()) return Fail(s.message());
+    if (Status s = LoadSlamConfig(flags.config, &options); !s.ok()) return Fail(s.message());
   }
+  slam::FastSlamOptions& fastslam = *options.mutable_fastslam();
   for (const std::string& assignment : flags.overrides) {
-    if (Status s = ApplyOptionOverride(assignment, &options); !s.ok()) return Fail(s.message());
+    if (Status s = ApplyOptionOverride(assignment, &fastslam); !s.ok()) return Fail(s.message());
   }
   if (flags.filter == "fastslam1") {
-    options.set_filter(slam::FastSlamOptions::FASTSLAM1);
+    fastslam.set_filter(slam::FastSlamOptions::FASTSLAM1);
   } else if (flags.filter == "fastslam2") {
-    options.set_filter(slam::FastSlamOptions::FASTSLAM2);
+    fastslam.set_filter(slam::FastSlamOptions::FASTSLAM2);
   } else {
-    options.set_filter(slam::FastSlamOptions::MCL);
+    fastslam.set_filter(slam::FastSlamOptions::MCL);
   }
-  if (flags.particles > 0) options.set_particles(flags.particles);
-  if (flags.seed >= 0) options.set_seed(static_cast<uint64_t>(flags.seed));
+  if (flags.particles > 0) fastslam.set_particles(flags.particles);
+  if (flags.seed >= 0) fastslam.set_seed(static_cast<uint64_t>(flags.seed));
+  SchedulerOptions& scheduler = *options.mutable_scheduler();
+  if (!flags.rate_mode.empty()) {
+    scheduler.set_rate_mode(flags.rate_mode == "single" ? SchedulerOptions::SINGLE_RATE
+                                                        : SchedulerOptions::MULTI_RATE);
+  }
+  if (flags.period_s > 0) scheduler.set_prediction_period_s(flags.period_s);
+  if (!flags.hold.empty()) {
+    if (Status s = ApplyHoldName(flags.hold, scheduler.mutable_input_hold()); !s.ok()) {
+      return Fail(s.message());
+    }
+  }
+  if (!flags.lines_config.empty()) {
+    if (Status s = LoadOptionsFile(flags.lines_config, options.mutable_extraction()); !s.ok()) {
+      return Fail(s.message());
+    }
+  }
+  // Offline the whole log is known: samples are fed in stamp order and a long lag window
+  // only costs queue memory (the in-order rule releases them promptly), so nothing is ever
+  // late, whatever the gaps in the log.
+  scheduler.set_max_lag_s(3600);
+  options.set_initial_pose_from_odometry(true);
+
+  bool increments = flags.odometry_input == "increments";
+  if (flags.odometry_input == "auto") {
+    increments = BurstyStamps(log.odometry) || log.odometry_from_laser_lines;
+  }
+  if (increments) {
+    // The odometry pose on each laser line, differenced between consecutive scans: each
+    // velocity stamped at the start of its interval and held by a ZOH applies the exact
+    // arc between the two scans over that interval, whatever the stamps say.
+    options.mutable_odometry_velocity()->set_increment_stamp(OdometryVelocityOptions::START);
+    options.mutable_odometry_velocity()->set_max_interval_s(3600);
+    scheduler.mutable_input_hold()->set_primitive(HoldOptions::ZOH);
+    scheduler.mutable_input_hold()->set_order(0);
+    scheduler.mutable_input_hold()->set_max_horizon_s(3600);
+  }
 
   LineMap known_map;
-  if (options.filter() == slam::FastSlamOptions::MCL) {
+  if (fastslam.filter() == slam::FastSlamOptions::MCL) {
     if (flags.known_map.empty()) return Fail("--filter mcl needs --map KNOWN_MAP");
     if (Status s = LoadLineMapFile(flags.known_map, &known_map); !s.ok()) return Fail(s.message());
   }
   Status status;
-  std::unique_ptr<slam::FastSlam> slam = slam::FastSlam::Create(
-      options, options.filter() == slam::FastSlamOptions::MCL ? &known_map : nullptr, &status);
-  if (!slam) return Fail(status.message());
-
-  lines::LineExtractionOptions line_options;
-  if (!flags.lines_config.empty()) {
-    if (Status s = LoadOptionsFile(flags.lines_config, &line_options); !s.ok()) {
-      return Fail(s.message());
-    }
-  } else if (Status s = CheckOptions(line_options); !s.ok()) {
-    return Fail(s.message());
-  }
-  LineExtractor extractor(line_options);
+  std::unique_ptr<SlamEstimator> estimator = SlamEstimator::Create(
+      options, fastslam.filter() == slam::FastSlamOptions::MCL ? &known_map : nullptr, &status);
+  if (!estimator) return Fail(status.message());
 
   eval::Trajectory online;
   FILE* stats = nullptr;
@@ -212,108 +204,72 @@ int RunSlam(const SlamFlags& flags) {
     if (stats == nullptr) return Fail("cannot write " + flags.stats_out);
     std::fprintf(stats, "# stamp fused n_eff landmarks lines matched new removed resampled\n");
   }
-  SlamFilter filter(slam.get(), &log);
-  if (flags.online) filter.set_online(&online);
-  filter.set_stats(stats);
+  uint64_t scans_done = 0, fused = 0;
+  estimator->SetUpdateCallback([&](const LineScan& lines, const slam::UpdateResult& result) {
+    ++scans_done;
+    if (result.fused) ++fused;
+    if (stats) {
+      std::fprintf(stats, "%.6f %d %.2f %u %d %d %d %d %d\n", lines.stamp.seconds(),
+                   result.fused ? 1 : 0, result.n_eff, result.landmarks, result.lines_used,
+                   result.matched, result.new_landmarks, result.removed_landmarks,
+                   result.resampled ? 1 : 0);
+    }
+  });
+  if (flags.online) {
+    estimator->SetPoseCallback([&](const PoseEstimate& pose) {
+      if (pose.kind == PoseKind::kUpdated) online.push_back({pose.stamp, pose.map_from_robot});
+    });
+  }
   Progress progress(log.scans.size(), !flags.quiet && isatty(STDERR_FILENO));
-  LineScan lines;
-  uint64_t rejected = 0;
-
-  bool increments = flags.odometry_input == "increments";
-  if (flags.odometry_input == "auto") {
-    increments = BurstyStamps(log.odometry) || log.odometry_from_laser_lines;
-  }
-  if (increments) {
-    // Offline, from the odometry pose on each laser line: the arc between consecutive
-    // scans (exact whatever their stamps), split into steps of at most Ts (multirate) or
-    // one step (single-rate). The holds have nothing to extrapolate here: the increment
-    // is known.
-    const bool single = flags.rate_mode == "single";
-    const Duration period = Duration::Seconds(flags.period_s);
-    for (size_t k = 0; k < log.scans.size(); ++k) {
-      if (k > 0 && slam->initialized()) {
-        const Pose2D step = RelativePose(log.scan_odometry[k - 1], log.scan_odometry[k]);
-        const Time from = slam->time();
-        const Time to = log.scans[k].stamp;
-        if (to > from) {
-          const double dt = SecondsBetween(from, to);
-          const double d = ArcLengthFromIncrement(step.x, step.y, step.theta);
-          const Eigen::Vector2d v_w(d / dt, step.theta / dt);
-          const int64_t n = single ? 1 : std::max<int64_t>(1, (to - from).ns() / period.ns() + 1);
-          for (int64_t i = 1; i <= n; ++i) {
-            slam->Predict(i == n ? to : from + Duration::Nanoseconds((to - from).ns() * i / n), v_w);
-          }
-        }
-      }
-      extractor.Extract(log.scans[k], &lines);
-      filter.Update(0, lines);
-      progress.Show(filter.scans_done());
-    }
-  } else {
-  SchedulerOptions scheduler_options;
-  scheduler_options.set_rate_mode(flags.rate_mode == "single" ? SchedulerOptions::SINGLE_RATE
-                                                              : SchedulerOptions::MULTI_RATE);
-  scheduler_options.set_prediction_period_s(flags.period_s);
-  if (Status s = ApplyHoldName(flags.hold, scheduler_options.mutable_input_hold()); !s.ok()) {
-    return Fail(s.message());
-  }
-  std::optional<MultirateScheduler> scheduler =
-      MultirateScheduler::Create(scheduler_options, &filter, &status);
-  if (!scheduler) return Fail(status.message());
-  const std::optional<int> odometry_stream = scheduler->AddInputStream("odometry", 2, &status);
-  if (!odometry_stream) return Fail(status.message());
-  const std::optional<int> lines_stream = scheduler->AddMeasurementStream("lines", &status);
-  if (!lines_stream) return Fail(status.message());
-
-  OdometryVelocity velocity(OdometryVelocityOptions(), options.motion().wheelbase_m());
-  size_t o = 0, s = 0;
-  while (o < log.odometry.size() || s < log.scans.size()) {
-    const bool take_odometry =
-        o < log.odometry.size() &&
-        (s >= log.scans.size() || log.odometry[o].stamp <= log.scans[s].stamp);
-    if (take_odometry) {
-      if (const std::optional<VelocitySample> v = velocity.Add(log.odometry[o])) {
-        if (!scheduler->AddInput(*odometry_stream, v->stamp, o, v->v_w).ok()) ++rejected;
-      }
-      ++o;
+  uint64_t refused = 0;
+  auto count = [&](const Status& s) { refused += s.ok() ? 0 : 1; };  // each says why
+  // In stamp order, odometry before a scan with the same stamp (as the live acquisition
+  // publishes them).
+  const std::vector<OdometrySample>& odometry = increments ? ScanOdometry(log) : log.odometry;
+  size_t o = 0, k = 0;
+  while (o < odometry.size() || k < log.scans.size()) {
+    if (o < odometry.size() && (k >= log.scans.size() || odometry[o].stamp <= log.scans[k].stamp)) {
+      count(estimator->AddOdometry(odometry[o++]));
     } else {
-      extractor.Extract(log.scans[s], &lines);
-      if (!scheduler->AddMeasurement(*lines_stream, lines).ok()) ++rejected;
-      ++s;
-      progress.Show(filter.scans_done());
+      count(estimator->AddScan(log.scans[k++]));
+      progress.Show(scans_done);
     }
   }
-  scheduler->Flush();
-  }
-  progress.Show(filter.scans_done(), true);
+  estimator->Flush();
+  progress.Show(scans_done, true);
   if (stats) std::fclose(stats);
 
   eval::Trajectory trajectory;
   if (flags.online) {
     trajectory = online;
   } else {
-    for (const slam::PathPose& p : slam->BestPath()) trajectory.push_back({p.stamp, p.map_from_robot});
+    for (const slam::PathPose& p : estimator->filter().BestPath()) {
+      trajectory.push_back({p.stamp, p.map_from_robot});
+    }
   }
   if (Status st = eval::WriteTrajectoryFile(trajectory, flags.trajectory); !st.ok()) {
     return Fail(st.message());
   }
   if (!flags.map_out.empty()) {
-    if (Status st = SaveLineMapFile(slam->BestMap(), flags.map_out); !st.ok()) {
+    if (Status st = SaveLineMapFile(estimator->filter().BestMap(), flags.map_out); !st.ok()) {
       return Fail(st.message());
     }
   }
   if (!flags.quiet) {
+    const std::string hold = HoldOptions::Primitive_Name(scheduler.input_hold().primitive()) +
+                             std::to_string(scheduler.input_hold().order());
     std::fprintf(stderr,
                  "mrslam slam: %s, %d particles, %s-rate, %s: %llu scans (%llu fused, %llu "
-                 "resamplings), %u landmarks in the best map, %llu samples refused by the "
-                 "scheduler\n",
-                 slam::FastSlamOptions::Filter_Name(options.filter()).c_str(), options.particles(),
-                 flags.rate_mode.c_str(),
-                 increments ? "odometry increments per scan" : ("hold " + flags.hold).c_str(),
-                 static_cast<unsigned long long>(filter.scans_done()),
-                 static_cast<unsigned long long>(filter.fused()),
-                 static_cast<unsigned long long>(slam->resamples()), slam->BestLandmarkCount(),
-                 static_cast<unsigned long long>(rejected));
+                 "resamplings), %u landmarks in the best map, %llu samples not used (the first odometry "
+                 "pose, late or bad samples)\n",
+                 slam::FastSlamOptions::Filter_Name(fastslam.filter()).c_str(),
+                 fastslam.particles(),
+                 scheduler.rate_mode() == SchedulerOptions::SINGLE_RATE ? "single" : "multi",
+                 increments ? "odometry increments per scan" : ("hold " + hold).c_str(),
+                 static_cast<unsigned long long>(scans_done),
+                 static_cast<unsigned long long>(fused),
+                 static_cast<unsigned long long>(estimator->filter().resamples()),
+                 estimator->filter().BestLandmarkCount(), static_cast<unsigned long long>(refused));
   }
   return 0;
 }

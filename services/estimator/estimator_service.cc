@@ -15,6 +15,11 @@ namespace {
 const char* kOdometry = dds::topics::kOdometry.name;
 const char* kGyro = dds::topics::kGyro.name;
 const char* kLines = dds::topics::kLines.name;
+const char* kScan = dds::topics::kScan.name;
+// Scans kept for the lines still to come: a few laser periods of extraction delay.
+constexpr size_t kRecentScans = 8;
+// How long lines that overtook their scan wait for it (wall time).
+constexpr std::chrono::milliseconds kScanWait(20);
 const char* kClock = dds::topics::kClock.name;
 
 }  // namespace
@@ -27,6 +32,7 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
       odometry_topic_(participant, dds::topics::kOdometry, options.dds().topic_prefix()),
       gyro_topic_(participant, dds::topics::kGyro, options.dds().topic_prefix()),
       lines_topic_(participant, dds::topics::kLines, options.dds().topic_prefix()),
+      scan_topic_(participant, dds::topics::kScan, options.dds().topic_prefix()),
       clock_topic_(participant, dds::topics::kClock, options.dds().topic_prefix()),
       map_topic_(participant, dds::topics::kMap, options.dds().topic_prefix()),
       pose_topic_(participant, dds::topics::kPose, options.dds().topic_prefix()),
@@ -34,6 +40,7 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
       odometry_reader_(participant, odometry_topic_, robot_id_),
       gyro_reader_(participant, gyro_topic_, robot_id_),
       lines_reader_(participant, lines_topic_, robot_id_),
+      scan_reader_(participant, scan_topic_, robot_id_),
       clock_reader_(participant, clock_topic_, robot_id_),
       pose_writer_(participant, pose_topic_),
       map_update_writer_(participant, map_update_topic_),
@@ -48,6 +55,7 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
   monitor_.AddInput(kOdometry, /*required=*/true);
   monitor_.AddInput(kGyro, /*required=*/false);
   monitor_.AddInput(kLines, /*required=*/true);
+  monitor_.AddInput(kScan, /*required=*/false);
   monitor_.AddInput(kClock, /*required=*/false);
   WatchInput(odometry_reader_, kOdometry);
   WatchInput(gyro_reader_, kGyro);
@@ -58,6 +66,8 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
                   [this](const mrslam_YawRate& m, const dds_sample_info_t&) { OnGyro(m); });
   reactor_.OnData(lines_reader_,
                   [this](const mrslam_LineScan& m, const dds_sample_info_t&) { OnLines(m); });
+  reactor_.OnData(scan_reader_,
+                  [this](const mrslam_LaserScan& m, const dds_sample_info_t&) { OnScan(m); });
   reactor_.OnData(clock_reader_,
                   [this](const mrslam_Clock& m, const dds_sample_info_t&) { OnClock(m); });
   if (!options.online_trajectory_out().empty()) {
@@ -271,14 +281,66 @@ void EstimatorService::OnLines(const mrslam_LineScan& msg) {
   }
   if (!AcceptStamp(kLines, lines.stamp)) return;
   monitor_.OnSample(kLines, lines.stamp);
+  // The scan may be waiting in its reader behind these lines (one wake of the waitset
+  // serves the readers in turn): take it first.
+  scan_reader_.Take([this](const mrslam_LaserScan& m, const dds_sample_info_t&) { OnScan(m); });
+  while (!recent_scans_.empty() && recent_scans_.front().stamp < lines.stamp) {
+    recent_scans_.pop_front();
+  }
+  if (!recent_scans_.empty() && recent_scans_.front().stamp == lines.stamp &&
+      recent_scans_.front().seq == lines.scan_seq) {
+    FuseLines(std::move(lines), &recent_scans_.front());
+    return;
+  }
+  // Rarely the lines overtake their own scan (it goes to two readers, one of them the
+  // line extractor): while scans come, wait for it a moment (OnScan, SpinOnce).
+  if (scans_seen_ > 0 && recent_scans_.empty()) {
+    if (pending_lines_) FuseLines(std::move(*pending_lines_), nullptr);
+    pending_lines_ = std::move(lines);
+    pending_since_ = std::chrono::steady_clock::now();
+    return;
+  }
+  FuseLines(std::move(lines), nullptr);
+}
+
+void EstimatorService::FuseLines(LineScan lines, const LaserScan* raw) {
+  pending_lines_.reset();
   // The compute of what the scan released: the predictions up to its stamp and the update.
   const auto start = std::chrono::steady_clock::now();
-  status = estimator_->AddLines(std::move(lines));
+  if (raw) ++lines_with_scan_;
+  const Status status = estimator_->AddLines(std::move(lines), raw);
   update_time_.Add(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   if (!status.ok()) {
     monitor_.OnLate(kLines);
     warnings_.Warn("lines refused", "lines: " + status.message());
+  }
+}
+
+void EstimatorService::FusePendingLinesIfStale() {
+  if (pending_lines_ && std::chrono::steady_clock::now() - pending_since_ > kScanWait) {
+    FuseLines(std::move(*pending_lines_), nullptr);
+  }
+}
+
+void EstimatorService::OnScan(const mrslam_LaserScan& msg) {
+  LaserScan scan;
+  if (!dds::FromIdl(msg, &scan).ok()) {
+    monitor_.OnDropped(kScan);  // the line extractor reports it; the lines go without it
+    return;
+  }
+  monitor_.OnSample(kScan, scan.stamp);
+  ++scans_seen_;
+  if (!recent_scans_.empty() && scan.stamp <= recent_scans_.back().stamp) return;
+  recent_scans_.push_back(std::move(scan));
+  if (recent_scans_.size() > kRecentScans) recent_scans_.pop_front();
+  if (pending_lines_ && estimator_) {
+    const LaserScan& newest = recent_scans_.back();
+    if (newest.stamp == pending_lines_->stamp && newest.seq == pending_lines_->scan_seq) {
+      FuseLines(std::move(*pending_lines_), &newest);
+    } else if (newest.stamp > pending_lines_->stamp) {
+      FuseLines(std::move(*pending_lines_), nullptr);  // its scan was lost
+    }
   }
 }
 
@@ -387,6 +449,7 @@ void EstimatorService::SpinOnce(Duration timeout) {
     estimator_->AdvanceTo(now);
   }
   MaybeResume(served_map_ ? &*served_map_ : nullptr);
+  if (estimator_) FusePendingLinesIfStale();
   PublishHealth(false);
 }
 
@@ -407,10 +470,12 @@ void EstimatorService::WriteTrajectory() {
 
 void EstimatorService::Run() {
   while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(50));
+  if (pending_lines_ && estimator_) FuseLines(std::move(*pending_lines_), nullptr);
   if (estimator_) estimator_->Flush();
   WriteTrajectory();
   if (!options_.checkpoint_file().empty() && last_pose_) SaveCheckpoint(*last_pose_);
-  spdlog::info("published {} poses and map version {}", poses_published_, map_version_);
+  spdlog::info("published {} poses and map version {}; {} line scans came with their raw scan",
+               poses_published_, map_version_, lines_with_scan_);
   HealthReport report;
   report.state = ServiceState::kStopping;
   report.inputs = monitor_.Inputs();

@@ -2,6 +2,7 @@
 #define MRSLAM_SERVICES_ESTIMATOR_ESTIMATOR_SERVICE_H_
 
 #include <chrono>
+#include <deque>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -46,6 +47,9 @@ class EstimatorService {
   void OnOdometry(const mrslam_WheelOdometry& msg);
   void OnGyro(const mrslam_YawRate& msg);
   void OnLines(const mrslam_LineScan& msg);
+  void OnScan(const mrslam_LaserScan& msg);
+  void FuseLines(LineScan lines, const LaserScan* raw);
+  void FusePendingLinesIfStale();
   void OnClock(const mrslam_Clock& msg);
   void OnMap(const mrslam_LineMap& msg);
   void OnPose(const PoseEstimate& pose);
@@ -67,6 +71,7 @@ class EstimatorService {
   dds::Topic<mrslam_WheelOdometry> odometry_topic_;
   dds::Topic<mrslam_YawRate> gyro_topic_;
   dds::Topic<mrslam_LineScan> lines_topic_;
+  dds::Topic<mrslam_LaserScan> scan_topic_;
   dds::Topic<mrslam_Clock> clock_topic_;
   dds::Topic<mrslam_LineMap> map_topic_;
   dds::Topic<mrslam_PoseEstimate> pose_topic_;
@@ -74,6 +79,7 @@ class EstimatorService {
   dds::Reader<mrslam_WheelOdometry> odometry_reader_;
   dds::Reader<mrslam_YawRate> gyro_reader_;
   dds::Reader<mrslam_LineScan> lines_reader_;
+  dds::Reader<mrslam_LaserScan> scan_reader_;
   dds::Reader<mrslam_Clock> clock_reader_;
   std::optional<dds::Reader<mrslam_LineMap>> map_reader_;
   dds::Writer<mrslam_PoseEstimate> pose_writer_;
@@ -93,6 +99,13 @@ class EstimatorService {
   uint64_t updates_ = 0;
   uint64_t map_version_ = 0;
   std::vector<mrslam_Landmark> landmark_storage_;
+  // The raw scans the lines come from (they arrive first): their beams tell the filter
+  // which landmarks were occluded, as offline.
+  std::deque<LaserScan> recent_scans_;
+  uint64_t lines_with_scan_ = 0;
+  uint64_t scans_seen_ = 0;
+  std::optional<LineScan> pending_lines_;  // lines that came before their scan
+  std::chrono::steady_clock::time_point pending_since_;
   // Checkpoint and resume.
   std::optional<EstimatorCheckpoint> resume_from_;
   std::optional<LineMap> served_map_;

@@ -8,13 +8,13 @@
 #include <benchmark/benchmark.h>
 
 #include "common/slam/fastslam.h"
+#include "tests/support/wall_world.h"
 
 namespace mrslam::slam {
 namespace {
 
-struct Wall {
-  Eigen::Vector2d a, b;
-};
+using testing::MapOf;
+using testing::Wall;
 
 // Rooms of 6 x 5 m on a grid, each with a door gap: `n` walls in all (about).
 std::vector<Wall> RoomGrid(int n) {
@@ -32,44 +32,9 @@ std::vector<Wall> RoomGrid(int n) {
   return walls;
 }
 
+// The walls within `range`, as the benchmark has always seen them (n_points 0).
 LineScan See(const std::vector<Wall>& walls, const Pose2D& pose, Time stamp, double range) {
-  LineScan scan;
-  scan.stamp = stamp;
-  const Pose2D robot_from_map = pose.inverse();
-  for (const Wall& w : walls) {
-    if ((w.a - pose.translation()).norm() > range && (w.b - pose.translation()).norm() > range) {
-      continue;
-    }
-    const Eigen::Vector2d a = robot_from_map * w.a, b = robot_from_map * w.b;
-    const Eigen::Vector2d d = (b - a).normalized();
-    const Eigen::Vector2d nrm(-d.y(), d.x());
-    const Line2D line = CanonicalLine(nrm.dot(a), std::atan2(nrm.y(), nrm.x()));
-    LineFeature f;
-    f.rho = line.rho;
-    f.theta = line.theta;
-    f.covariance << 1e-4, 0.0, 0.0, 1e-5;
-    f.first_point = a;
-    f.last_point = b;
-    scan.lines.push_back(f);
-  }
-  return scan;
-}
-
-LineMap MapOf(const std::vector<Wall>& walls) {
-  LineMap map;
-  uint64_t id = 1;
-  for (const Wall& w : walls) {
-    const Eigen::Vector2d d = (w.b - w.a).normalized();
-    const Eigen::Vector2d nrm(-d.y(), d.x());
-    MapLandmark m;
-    m.id = id++;
-    m.line = CanonicalLine(nrm.dot(w.a), std::atan2(nrm.y(), nrm.x()));
-    m.covariance << 1e-6, 0.0, 0.0, 1e-7;
-    m.first_point = w.a;
-    m.last_point = w.b;
-    map.landmarks.push_back(m);
-  }
-  return map;
+  return testing::SeeWalls(walls, pose, stamp, range, /*n_points=*/0);
 }
 
 // Drives a circle of radius 1.2 m inside the first room (v = 0.48 m/s, w = 0.4 rad/s),

@@ -21,7 +21,8 @@ if(TARGET mrslam-estimator)
       mrslam::map_server_service mrslam::recorder_service mrslam::config
     LABELS "integration")
   mrslam_add_test(live_offline_test SOURCES live_offline_test.cc
-    DEPS mrslam::estimator mrslam::sensor_log mrslam::eval mrslam::estimator_service mrslam::dds
+    DEPS mrslam::estimator mrslam::eval mrslam::estimator_service mrslam::dds
     LABELS "integration;dds" TIMEOUT 300)
-  add_dependencies(live_offline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator)
+  add_dependencies(live_offline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
+    mrslam_cli)
 endif()

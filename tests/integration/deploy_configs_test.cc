@@ -45,16 +45,6 @@ const google::protobuf::Message* Prototype(const std::string& name) {
   return it == kKnown.end() ? nullptr : it->second;
 }
 
-std::string ProtoMessageHeader(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  const std::string key = "# proto-message: ";
-  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
-    if (line.rfind(key, 0) == 0) return line.substr(key.size());
-  }
-  return "";
-}
-
 TEST(DeployConfigsTest, EveryShippedConfigLoadsAndValidatesAsItsMessage) {
   int files = 0;
   for (const auto& entry :

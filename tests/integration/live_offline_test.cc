@@ -1,8 +1,8 @@
 // Live equals offline: the same CARMEN log through the DDS pipeline (acquisition, line
-// extractor, estimator as processes) and through the SlamEstimator in this process — the
-// class `mrslam-estimator` runs — with the same options and seed. Arrival timing may only
-// change where the Ts prediction steps fall between samples, never which samples are fused
-// or in which order, so the two trajectories must agree closely.
+// extractor, estimator as processes) and through `mrslam slam` (the offline tool, which
+// runs the same SlamEstimator class) with the live estimator's options and seed. Arrival
+// timing may only change where the Ts prediction steps fall between samples, never which
+// samples are fused or in which order, so the two trajectories must agree closely.
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
 #include "common/config/options_loader.h"
@@ -18,8 +19,7 @@
 #include "common/dds/reactor.h"
 #include "common/dds/typed_entities.h"
 #include "common/eval/trajectory.h"
-#include "common/estimator/slam_estimator.h"
-#include "common/io/sensor_log.h"
+#include "common/estimator/estimator_options.pb.h"
 #include "services/estimator/estimator_service_options.pb.h"
 #include "tests/support/service_processes.h"
 #include "tests/support/test_domains.h"
@@ -33,6 +33,11 @@ using std::chrono::milliseconds;
 // prediction steps may differ (numerically), so poses agree to millimetres.
 constexpr double kMaxPositionDifferenceM = 0.05;
 constexpr double kMaxHeadingDifferenceRad = 0.01;
+// The deployed estimator fuses a scan's lines as they arrive (ON_ARRIVAL): when, rarely,
+// the lines overtake the odometry sample before them, that sample only enters the hold
+// (counted as inputs_late_held) and the two runs part ways there. That is the arrival
+// timing legitimately changing fusion; the claim tested here is the deterministic one, so
+// the live estimator waits for its inputs (WHEN_ORDERED), as `mrslam slam` does.
 // A lag window (data time) wide enough that a busy test machine never delivers a sample
 // after its stamp was released, even at 10x (0.5 s of data is only 50 ms there). The
 // window changes when samples are released, not the order of the calls.
@@ -57,27 +62,32 @@ void WriteLogPrefix(const std::string& source, const std::string& path, double s
   }
 }
 
-eval::Trajectory RunOffline(const std::string& log_path) {
+// The live estimator's options, as the deployed config gives them (plus what the test
+// sets on the command line of both runs).
+EstimatorOptions LiveEstimatorOptions() {
   EstimatorServiceOptions options;
   EXPECT_TRUE(LoadOptionsFile(testing::DeployConfig("estimator"), &options).ok());
-  options.mutable_estimator()->mutable_scheduler()->set_max_lag_s(kLagS);
-  SensorLog log;
-  EXPECT_TRUE(LoadSensorLog(log_path, &log).ok());
-  Status status;
-  auto estimator = SlamEstimator::Create(options.estimator(), nullptr, &status);
-  EXPECT_TRUE(estimator) << status.message();
-  for (const SensorEvent& e : MergeByStamp(log)) {
-    switch (e.kind) {
-      case SensorEvent::Kind::kOdometry: (void)estimator->AddOdometry(log.odometry[e.index]); break;
-      case SensorEvent::Kind::kGyro: (void)estimator->AddGyro(log.gyro[e.index]); break;
-      case SensorEvent::Kind::kScan: (void)estimator->AddScan(log.scans[e.index]); break;
-    }
+  options.mutable_estimator()->set_initial_pose_from_odometry(true);
+  return options.estimator();
+}
+
+// `mrslam slam` over the same log, with the live estimator's options.
+eval::Trajectory RunOffline(const std::string& log_path, const std::string& dir) {
+  const std::string config = dir + "/estimator_options.pbtxt";
+  {
+    std::string text;
+    google::protobuf::TextFormat::PrintToString(LiveEstimatorOptions(), &text);
+    std::ofstream(config) << "# proto-message: mrslam.EstimatorOptions\n" << text;
   }
-  estimator->Flush();
+  const std::string out = dir + "/offline.txt";
+  testing::ChildProcess tool({testing::ServiceBinary("mrslam"), "slam", "--log", log_path,
+                              "--config", config, "--odometry-input", "velocity", "--quiet",
+                              "--trajectory", out},
+                             dir + "/mrslam-slam.log");
+  EXPECT_EQ(tool.Wait(milliseconds(120000)), std::optional<int>(0))
+      << "mrslam slam failed; see " << dir << "/mrslam-slam.log";
   eval::Trajectory trajectory;
-  for (const slam::PathPose& p : estimator->filter().BestPath()) {
-    trajectory.push_back({p.stamp, p.map_from_robot});
-  }
+  EXPECT_TRUE(eval::ReadTrajectoryFile(out, &trajectory).ok());
   return trajectory;
 }
 
@@ -114,7 +124,9 @@ TEST_P(LiveOfflineTest, DdsPipelineGivesTheOfflineTrajectory) {
   auto estimator = testing::StartService(
       "mrslam-estimator", "estimator", domain, dir,
       {"--trajectory", dir + "/live.txt", "--set",
-       "estimator.scheduler.max_lag_s=" + std::to_string(kLagS)});
+       "estimator.scheduler.max_lag_s=" + std::to_string(kLagS), "--set",
+       "estimator.initial_pose_from_odometry=true", "--set",
+       "estimator.scheduler.measurement_release=WHEN_ORDERED"});
   // Start the replay only once the estimator has matched the extractor's lines writer
   // (its health says so), so that not even the first scan is lost to discovery.
   {
@@ -145,7 +157,7 @@ TEST_P(LiveOfflineTest, DdsPipelineGivesTheOfflineTrajectory) {
 
   eval::Trajectory live;
   ASSERT_TRUE(eval::ReadTrajectoryFile(dir + "/live.txt", &live).ok());
-  ExpectSameTrajectory(live, RunOffline(log));
+  ExpectSameTrajectory(live, RunOffline(log, dir));
 }
 
 INSTANTIATE_TEST_SUITE_P(Rates, LiveOfflineTest, ::testing::Values(1.0, 10.0),

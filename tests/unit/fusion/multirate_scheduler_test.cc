@@ -330,6 +330,29 @@ TEST_F(MultirateSchedulerTest, AScanDoesNotWaitForItsOwnStreamsNextSample) {
   EXPECT_EQ(scheduler_->stats().updates, 2u);
 }
 
+TEST_F(MultirateSchedulerTest, AStreamNeverHeardFromIsNotWaitedOnAfterTheGrace) {
+  options_.set_max_lag_s(100.0);
+  options_.set_streams_in_order(true);
+  options_.set_unheard_stream_grace_s(1.0);
+  Status status;
+  scheduler_ = MultirateScheduler::Create(options_, &filter_, &status);
+  ASSERT_TRUE(scheduler_.has_value());
+  odometry_ = *scheduler_->AddInputStream("odometry", 2, &status);
+  ASSERT_TRUE(scheduler_->AddInputStream("gyro", 1, &status).has_value());  // never speaks
+  lines_ = *scheduler_->AddMeasurementStream("lines", &status);
+  for (int k = 0; k <= 10; ++k) {
+    ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(100 * k), k, Eigen::Vector2d(1.0, 0.0)).ok());
+    if (k % 4 == 0) ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(100 * k), k)).ok());
+  }
+  // Within the first second the gyro might still start: everything waits.
+  EXPECT_FALSE(scheduler_->filter_time().has_value());
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(1100), 11, Eigen::Vector2d(1.0, 0.0)).ok());
+  // Past the grace it is not waited on: released up to the scan at 0.8 s and the odometry
+  // before the lines' newest stamp, without the 100 s lag.
+  EXPECT_EQ(scheduler_->stats().updates, 3u);
+  EXPECT_EQ(*scheduler_->filter_time(), Ms(800));
+}
+
 TEST_F(MultirateSchedulerTest, OnArrivalFusesAScanAtOnceThroughTheHolds) {
   options_.set_max_lag_s(0.5);
   options_.set_prediction_period_s(1.0);

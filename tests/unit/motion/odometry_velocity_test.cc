@@ -46,6 +46,16 @@ TEST_F(OdometryVelocityTest, EndStampWhenAsked) {
   EXPECT_NEAR(out->v_w.x(), 0.5, kTolerance);
 }
 
+TEST_F(OdometryVelocityTest, StartStampWhenAsked) {
+  options_.set_increment_stamp(OdometryVelocityOptions::START);
+  OdometryVelocity velocity(options_, 0.5);
+  velocity.Add(PoseSample(1.0, Pose2D()));
+  const std::optional<VelocitySample> out = velocity.Add(PoseSample(1.2, Pose2D(0.1, 0.0, 0.0)));
+  ASSERT_TRUE(out.has_value());
+  EXPECT_EQ(out->stamp, Time::FromNanoseconds(1000000000));
+  EXPECT_NEAR(out->v_w.x(), 0.5, kTolerance);
+}
+
 TEST_F(OdometryVelocityTest, GyroYawRateReplacesTheEncoderYawRate) {
   OdometryVelocity velocity(options_, 0.5);
   velocity.Add(PoseSample(1.0, Pose2D()));

@@ -5,52 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "common/config/options_loader.h"
+#include "tests/support/wall_world.h"
 
 namespace mrslam::slam {
 namespace {
 
-struct Wall {
-  Eigen::Vector2d a, b;
-};
-
-// Lines of the walls as the laser at `map_from_robot` sees them (whole walls, no noise).
-LineScan SeeWalls(const std::vector<Wall>& walls, const Pose2D& map_from_robot, Time stamp) {
-  LineScan scan;
-  scan.stamp = stamp;
-  const Pose2D robot_from_map = map_from_robot.inverse();
-  for (const Wall& w : walls) {
-    const Eigen::Vector2d a = robot_from_map * w.a, b = robot_from_map * w.b;
-    const Eigen::Vector2d d = (b - a).normalized();
-    const Eigen::Vector2d n(-d.y(), d.x());
-    const Line2D line = CanonicalLine(n.dot(a), std::atan2(n.y(), n.x()));
-    LineFeature f;
-    f.rho = line.rho;
-    f.theta = line.theta;
-    f.covariance << 1e-4, 0.0, 0.0, 1e-5;
-    f.first_point = a;
-    f.last_point = b;
-    f.n_points = 50;
-    scan.lines.push_back(f);
-  }
-  return scan;
-}
-
-LineMap MapOf(const std::vector<Wall>& walls) {
-  LineMap map;
-  uint64_t id = 1;
-  for (const Wall& w : walls) {
-    const Eigen::Vector2d d = (w.b - w.a).normalized();
-    const Eigen::Vector2d n(-d.y(), d.x());
-    MapLandmark m;
-    m.id = id++;
-    m.line = CanonicalLine(n.dot(w.a), std::atan2(n.y(), n.x()));
-    m.covariance << 1e-6, 0.0, 0.0, 1e-7;
-    m.first_point = w.a;
-    m.last_point = w.b;
-    map.landmarks.push_back(m);
-  }
-  return map;
-}
+using testing::MapOf;
+using testing::SeeWalls;
+using testing::Wall;
 
 const std::vector<Wall> kRoom = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}},
                                  {{6, 4}, {-4, 4}}, {{-4, 4}, {-4, -3}}};
@@ -140,6 +102,35 @@ TEST_F(FastSlamTest, CorridorProposalKeepsThePriorAlongTheCorridor) {
   // Across, the walls pin it down far below the prior.
   EXPECT_LT(std::sqrt(var_y), 0.3 * prior_sigma_x);
   EXPECT_NEAR(mean_x, 1.0, 0.05);
+}
+
+TEST_F(FastSlamTest, LineNoiseAboutTheMidpointCarriesTheLeverArm) {
+  // One wall off to the side: y = 2 from x = 3 to x = 7. Its foot point is (0, 2), its
+  // midpoint (5, 2), 5 m along the line's direction (-1, 0) the other way: t = -5.
+  const std::vector<Wall> wall = {{{3, 2}, {7, 2}}};
+  const double sigma_rho = options_.line_sigma_rho_m();
+  const double sigma_theta = DegToRad(options_.line_sigma_theta_deg());
+  for (bool about_midpoint : {false, true}) {
+    options_.set_line_noise_about_midpoint(about_midpoint);
+    auto slam = Make(FastSlamOptions::FASTSLAM2, 1);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    slam->Update(SeeWalls(wall, Pose2D(), Time::FromSeconds(0)));
+    ASSERT_EQ(slam->particle_map(0).num_alive(), 1u);
+    // The new landmark's covariance is the measurement's (the robot is at the origin,
+    // up to the proposal's draw).
+    const Eigen::Matrix2d& p = slam->particle_map(0).at(0).covariance;
+    EXPECT_NEAR(p(1, 1), sigma_theta * sigma_theta + 1e-5, 1e-6);
+    if (!about_midpoint) {
+      EXPECT_NEAR(p(0, 0), sigma_rho * sigma_rho + 1e-4, 1e-4);
+      EXPECT_NEAR(p(0, 1), 0.0, 1e-3);
+    } else {
+      // Var(rho) = s_rho^2 + t^2 s_theta^2, Cov = t s_theta^2: about the midpoint the
+      // offset noise is s_rho alone.
+      EXPECT_NEAR(p(0, 1) / p(1, 1), -5.0, 0.05);
+      EXPECT_NEAR(p(0, 0) - p(0, 1) * p(0, 1) / p(1, 1), sigma_rho * sigma_rho + 1e-4, 5e-4);
+      EXPECT_GT(p(0, 0), 25.0 * sigma_theta * sigma_theta);
+    }
+  }
 }
 
 TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
