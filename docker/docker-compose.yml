@@ -47,6 +47,9 @@ services:
     <<: *mrslam
     network_mode: "service:wheelchair-line-extractor"
     depends_on: [wheelchair-line-extractor, wheelchair-estimator, basestation-map-server]
+    # A replay restarted from its start would send the estimator back in data time; the rig
+    # restarts it with --start-offset instead. A real sensor driver would restart here.
+    restart: "no"
     command: >-
       mrslam-acquisition --domain 7
       --set dds.cyclone_config="file://deploy/cyclonedds/wheelchair.xml"
