@@ -342,7 +342,9 @@ TEST_F(MultirateSchedulerTest, AStreamNeverHeardFromIsNotWaitedOnAfterTheGrace) 
   lines_ = *scheduler_->AddMeasurementStream("lines", &status);
   for (int k = 0; k <= 10; ++k) {
     ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(100 * k), k, Eigen::Vector2d(1.0, 0.0)).ok());
-    if (k % 4 == 0) ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(100 * k), k)).ok());
+    if (k % 4 == 0) {
+      ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(100 * k), k)).ok());
+    }
   }
   // Within the first second the gyro might still start: everything waits.
   EXPECT_FALSE(scheduler_->filter_time().has_value());
