@@ -113,11 +113,17 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
   if (!initialized_ || to <= time_) return;
   const double dt = SecondsBetween(time_, to);
   // PAPER.md 4: the prediction step at (at least) every Ts with the hold's input. EKF-style
-  // propagation of the shared motion since the last update: P = F P F^T + Q.
-  const Eigen::Matrix3d f = motion_.StateJacobian(delta_, v_w, dt);
-  delta_covariance_ = f * delta_covariance_ * f.transpose() +
-                      motion_.ProcessNoiseCovariance(delta_, v_w, dt, yaw_from_gyro);
-  delta_ = motion_.Predict(delta_, v_w, dt);
+  // propagation of the shared motion since the last update: P = F P F^T + Q, in substeps
+  // (prediction_substep_s) so that P does not depend on how the caller splits the time.
+  const double substep = options_.prediction_substep_s();
+  const int n = substep > 0 ? static_cast<int>(std::min(1e4, std::ceil(dt / substep))) : 1;
+  const double h = dt / std::max(n, 1);
+  for (int i = 0; i < std::max(n, 1); ++i) {
+    const Eigen::Matrix3d f = motion_.StateJacobian(delta_, v_w, h);
+    delta_covariance_ = f * delta_covariance_ * f.transpose() +
+                        motion_.ProcessNoiseCovariance(delta_, v_w, h, yaw_from_gyro);
+    delta_ = motion_.Predict(delta_, v_w, h);
+  }
   travelled_ += std::abs(v_w.x()) * dt;
   turned_ += std::abs(v_w.y()) * dt;
   time_ = to;

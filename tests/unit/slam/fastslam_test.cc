@@ -32,6 +32,24 @@ class FastSlamTest : public ::testing::Test {
   FastSlamOptions options_;
 };
 
+TEST_F(FastSlamTest, SubstepsMakeTheMotionCovarianceIndependentOfTheSplit) {
+  // The same arc (0.5 m/s, 0.8 rad/s for 0.4 s) predicted in one call and in four.
+  auto covariance = [&](int calls) {
+    auto slam = Make(FastSlamOptions::FASTSLAM2, 1);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    for (int i = 1; i <= calls; ++i) {
+      slam->Predict(Time::FromSeconds(0.4 * i / calls), Eigen::Vector2d(0.5, 0.8));
+    }
+    return slam->motion_covariance();
+  };
+  options_.set_prediction_substep_s(0.0);
+  const double lateral_one = covariance(1)(1, 1), lateral_four = covariance(4)(1, 1);
+  EXPECT_GT(std::abs(lateral_four - lateral_one), 0.05 * lateral_one);  // depends on the split
+  options_.set_prediction_substep_s(0.005);
+  EXPECT_NEAR(covariance(4)(1, 1), covariance(1)(1, 1), 1e-9 * lateral_one + 1e-15);
+  EXPECT_NEAR(covariance(3)(0, 0), covariance(1)(0, 0), 0.01 * covariance(1)(0, 0));
+}
+
 TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {
   for (FastSlamOptions::Filter filter : {FastSlamOptions::MCL}) {
     for (bool line_proposal : {false, true}) {
