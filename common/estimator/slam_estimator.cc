@@ -109,15 +109,8 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
 
 void SlamEstimator::Update(int /*stream*/, const LineScan& scan) {
   EnsureInitialized(scan.stamp);
-  // The raw scan of these lines, if AddScan gave it (scans are fused in order).
-  while (!scans_awaiting_fusion_.empty() && scans_awaiting_fusion_.front().stamp < scan.stamp) {
-    scans_awaiting_fusion_.pop_front();
-  }
-  const LaserScan* raw = nullptr;
-  if (!scans_awaiting_fusion_.empty() && scans_awaiting_fusion_.front().stamp == scan.stamp &&
-      scans_awaiting_fusion_.front().seq == scan.scan_seq) {
-    raw = &scans_awaiting_fusion_.front();
-  }
+  // The raw scan of these lines, if AddLines was given it (scans are fused in order).
+  const LaserScan* raw = FindScanOfLines(&scans_awaiting_fusion_, scan);
   const slam::UpdateResult result = filter_->Update(scan, raw);
   if (raw) scans_awaiting_fusion_.pop_front();
   if (on_update_) on_update_(scan, result);
@@ -131,6 +124,15 @@ void SlamEstimator::Emit(PoseKind kind) {
   pose.kind = kind;
   pose.status = status_;
   on_pose_(pose);
+}
+
+bool IsScanOfLines(const LaserScan& scan, const LineScan& lines) {
+  return scan.stamp == lines.stamp && scan.seq == lines.scan_seq;
+}
+
+const LaserScan* FindScanOfLines(std::deque<LaserScan>* scans, const LineScan& lines) {
+  while (!scans->empty() && scans->front().stamp < lines.stamp) scans->pop_front();
+  return !scans->empty() && IsScanOfLines(scans->front(), lines) ? &scans->front() : nullptr;
 }
 
 }  // namespace mrslam

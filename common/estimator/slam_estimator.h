@@ -88,8 +88,16 @@ class SlamEstimator : private MultirateFilter {
   uint64_t pose_seq_ = 0;
   uint64_t refused_odometry_ = 0;
   std::optional<Pose2D> first_odometry_pose_;
-  std::deque<LaserScan> scans_awaiting_fusion_;  // from AddScan, oldest first
+  std::deque<LaserScan> scans_awaiting_fusion_;  // given with their lines, oldest first
 };
+
+// Whether `lines` were extracted from `scan` (same stamp, and the scan's seq).
+bool IsScanOfLines(const LaserScan& scan, const LineScan& lines);
+
+// Drops from `scans` (oldest first) the scans older than `lines`, and returns the one the
+// lines were extracted from if it is next, else nullptr. The pointer is valid until
+// `scans` changes.
+const LaserScan* FindScanOfLines(std::deque<LaserScan>* scans, const LineScan& lines);
 
 }  // namespace mrslam
 

@@ -136,9 +136,7 @@ Status MultirateScheduler::AddInput(int stream, Time stamp, uint64_t seq,
   Status why;
   const Admission admission = Admit(stream, stamp, seq, &value, &why);
   if (admission == Admission::kRefused) return why;
-  if (!s.last_stamp || stamp > *s.last_stamp) s.last_stamp = stamp;
-  if (!first_seen_) first_seen_ = stamp;
-  if (!newest_seen_ || stamp > *newest_seen_) newest_seen_ = stamp;
+  NoteStamp(stream, stamp);
   if (admission == Admission::kQueue) {
     Event event;
     event.stamp = stamp;
@@ -174,11 +172,16 @@ Status MultirateScheduler::AddMeasurement(int stream, LineScan scan) {
   heap_.push_back(std::move(event));
   std::push_heap(heap_.begin(), heap_.end(), &Later);
   ++s.accepted;
-  if (!s.last_stamp || stamp > *s.last_stamp) s.last_stamp = stamp;
-  if (!first_seen_) first_seen_ = stamp;
-  if (!newest_seen_ || stamp > *newest_seen_) newest_seen_ = stamp;
+  NoteStamp(stream, stamp);
   Dispatch();
   return Status::Ok();
+}
+
+void MultirateScheduler::NoteStamp(int stream, Time stamp) {
+  std::optional<Time>& last = stats_.streams[stream].last_stamp;
+  if (!last || stamp > *last) last = stamp;
+  if (!first_seen_) first_seen_ = stamp;
+  if (!newest_seen_ || stamp > *newest_seen_) newest_seen_ = stamp;
 }
 
 void MultirateScheduler::AdvanceTo(Time now) {

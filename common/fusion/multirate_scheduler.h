@@ -139,6 +139,8 @@ class MultirateScheduler {
                   const Eigen::Ref<const Eigen::VectorXd>* input, Status* why);
   // Whether everything that sorts before (t, stream) is known; stream -1 for a Ts tick at t.
   bool Released(Time t, int stream) const;
+  // A sample of `stream` at `stamp` was taken: the stream's newest stamp and data time.
+  void NoteStamp(int stream, Time stamp);
   void Dispatch();
   void DispatchEvent(Event& event);
   void PredictTo(Time to);

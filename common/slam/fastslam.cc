@@ -116,9 +116,9 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
   // propagation of the shared motion since the last update: P = F P F^T + Q, in substeps
   // (prediction_substep_s) so that P does not depend on how the caller splits the time.
   const double substep = options_.prediction_substep_s();
-  const int n = substep > 0 ? static_cast<int>(std::min(1e4, std::ceil(dt / substep))) : 1;
-  const double h = dt / std::max(n, 1);
-  for (int i = 0; i < std::max(n, 1); ++i) {
+  const int n = substep > 0 ? static_cast<int>(std::clamp(std::ceil(dt / substep), 1.0, 1e4)) : 1;
+  const double h = dt / n;
+  for (int i = 0; i < n; ++i) {
     const Eigen::Matrix3d f = motion_.StateJacobian(delta_, v_w, h);
     delta_covariance_ = f * delta_covariance_ * f.transpose() +
                         motion_.ProcessNoiseCovariance(delta_, v_w, h, yaw_from_gyro);

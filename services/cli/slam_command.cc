@@ -225,7 +225,9 @@ int RunSlam(const SlamFlags& flags) {
   auto count = [&](const Status& s) { refused += s.ok() ? 0 : 1; };  // each says why
   // In stamp order, odometry before a scan with the same stamp (as the live acquisition
   // publishes them).
-  const std::vector<OdometrySample>& odometry = increments ? ScanOdometry(log) : log.odometry;
+  const std::vector<OdometrySample> scan_odometry =
+      increments ? ScanOdometry(log) : std::vector<OdometrySample>();
+  const std::vector<OdometrySample>& odometry = increments ? scan_odometry : log.odometry;
   size_t o = 0, k = 0;
   while (o < odometry.size() || k < log.scans.size()) {
     if (o < odometry.size() && (k >= log.scans.size() || odometry[o].stamp <= log.scans[k].stamp)) {

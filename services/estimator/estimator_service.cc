@@ -22,6 +22,12 @@ constexpr size_t kRecentScans = 8;
 constexpr std::chrono::milliseconds kScanWait(20);
 const char* kClock = dds::topics::kClock.name;
 
+uint64_t LateHeldInputs(const MultirateScheduler::Stats& stats) {
+  uint64_t n = 0;
+  for (const MultirateScheduler::StreamStats& s : stats.streams) n += s.late_held;
+  return n;
+}
+
 }  // namespace
 
 EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
@@ -284,12 +290,8 @@ void EstimatorService::OnLines(const mrslam_LineScan& msg) {
   // The scan may be waiting in its reader behind these lines (one wake of the waitset
   // serves the readers in turn): take it first.
   scan_reader_.Take([this](const mrslam_LaserScan& m, const dds_sample_info_t&) { OnScan(m); });
-  while (!recent_scans_.empty() && recent_scans_.front().stamp < lines.stamp) {
-    recent_scans_.pop_front();
-  }
-  if (!recent_scans_.empty() && recent_scans_.front().stamp == lines.stamp &&
-      recent_scans_.front().seq == lines.scan_seq) {
-    FuseLines(std::move(lines), &recent_scans_.front());
+  if (const LaserScan* raw = FindScanOfLines(&recent_scans_, lines)) {
+    FuseLines(std::move(lines), raw);
     return;
   }
   // Rarely the lines overtake their own scan (it goes to two readers, one of them the
@@ -336,7 +338,7 @@ void EstimatorService::OnScan(const mrslam_LaserScan& msg) {
   if (recent_scans_.size() > kRecentScans) recent_scans_.pop_front();
   if (pending_lines_ && estimator_) {
     const LaserScan& newest = recent_scans_.back();
-    if (newest.stamp == pending_lines_->stamp && newest.seq == pending_lines_->scan_seq) {
+    if (IsScanOfLines(newest, *pending_lines_)) {
       FuseLines(std::move(*pending_lines_), &newest);
     } else if (newest.stamp > pending_lines_->stamp) {
       FuseLines(std::move(*pending_lines_), nullptr);  // its scan was lost
@@ -400,16 +402,6 @@ void EstimatorService::OnUpdate(const LineScan& /*scan*/, const slam::UpdateResu
   const Status status = map_update_writer_.Write(msg);
   if (!status.ok()) warnings_.Warn("map write", status.message());
 }
-
-namespace {
-
-uint64_t LateHeldInputs(const MultirateScheduler::Stats& stats) {
-  uint64_t n = 0;
-  for (const MultirateScheduler::StreamStats& s : stats.streams) n += s.late_held;
-  return n;
-}
-
-}  // namespace
 
 void EstimatorService::PublishHealth(bool force) {
   HealthReport report;
