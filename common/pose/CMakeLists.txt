@@ -3,4 +3,6 @@ mrslam_add_library(pose
   SOURCES
     pose_from_lines.h pose_from_lines.cc
     araujo_pose.h araujo_pose.cc
-  DEPS mrslam::geometry Eigen3::Eigen)
+    scan_matcher.h scan_matcher.cc
+  PROTOS scan_match_options.proto
+  DEPS mrslam::geometry mrslam::sensor mrslam::config Eigen3::Eigen)

@@ -106,6 +106,9 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
   pending_.clear();
   best_ = 0;
   updates_ = resamples_ = 0;
+  scan_matches_ = scan_match_refusals_ = 0;
+  reference_scan_.reset();
+  keyframe_from_last_ = Pose2D();
   initialized_ = true;
 }
 
@@ -172,12 +175,16 @@ Eigen::Matrix3d FastSlam::PriorCovariance(const Pose2D& pose_at_update) const {
   r(1, 0) = s;
   r(1, 1) = c;
   Eigen::Matrix3d cov = r * delta_covariance_ * r.transpose();
+  AddPriorFloors(&cov);
+  return 0.5 * (cov + cov.transpose());
+}
+
+void FastSlam::AddPriorFloors(Eigen::Matrix3d* cov) const {
   const double sxy = options_.min_prior_sigma_xy_m();
   const double sth = DegToRad(options_.min_prior_sigma_theta_deg());
-  cov(0, 0) += sxy * sxy;
-  cov(1, 1) += sxy * sxy;
-  cov(2, 2) += sth * sth;
-  return 0.5 * (cov + cov.transpose());
+  (*cov)(0, 0) += sxy * sxy;
+  (*cov)(1, 1) += sxy * sxy;
+  (*cov)(2, 2) += sth * sth;
 }
 
 double FastSlam::VisibleLength(const LineLandmark& landmark, const Pose2D& map_from_laser,
@@ -288,11 +295,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
   } else {
     // FastSLAM 1.0 / MCL: the pose drawn from the motion model alone.
     Eigen::Matrix3d cov = delta_covariance_;
-    const double sxy = options_.min_prior_sigma_xy_m();
-    const double sth = DegToRad(options_.min_prior_sigma_theta_deg());
-    cov(0, 0) += sxy * sxy;
-    cov(1, 1) += sxy * sxy;
-    cov(2, 2) += sth * sth;
+    AddPriorFloors(&cov);
     pose = particle->pose * AddToPose(delta_, SampleGaussian(cov, rng_));
     map.Query(pose.translation(), pose.translation(), query_radius, &candidates_);
     AssociateLines(measurements, pose, Eigen::Matrix3d::Zero(), map, candidates_, association_,
@@ -369,9 +372,17 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
     result.landmarks = BestLandmarkCount();
     return result;
   }
+  const bool first = first_update_;
   first_update_ = false;
   result.fused = true;
   ++updates_;
+  if (options_.scan_match().enabled()) {
+    if (first) {
+      reference_scan_.reset();
+      keyframe_from_last_ = Pose2D();
+    }
+    result.scan_matched = ScanMatchMotion(scan);
+  }
 
   // Per-line likelihood floor: the density at the floor's Mahalanobis distance for an
   // innovation covariance of twice the line's noise (a landmark about as uncertain as
@@ -421,6 +432,39 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   }
   result.landmarks = BestLandmarkCount();
   return result;
+}
+
+bool FastSlam::ScanMatchMotion(const LaserScan* scan) {
+  const ScanMatchOptions& options = options_.scan_match();
+  std::optional<ScanPoints> points;
+  if (scan) points = MakeScanPoints(*scan, options);
+  bool matched = false;
+  if (points && reference_scan_) {
+    // The prior of the match is the motion with the floors PriorCovariance adds, so that
+    // it is positive definite even for a robot that stood still.
+    Eigen::Matrix3d prior = delta_covariance_;
+    AddPriorFloors(&prior);
+    const std::optional<ScanMatch> match =
+        MatchScans(*reference_scan_, keyframe_from_last_, *points, delta_, prior, options);
+    if (match) {
+      delta_ = match->base_from_current;
+      delta_covariance_ = match->covariance;
+      keyframe_from_last_ = keyframe_from_last_ * delta_;
+      ++scan_matches_;
+      matched = true;
+    } else {
+      ++scan_match_refusals_;
+    }
+  }
+  if (!points) {
+    reference_scan_.reset();
+  } else if (!matched ||
+             keyframe_from_last_.translation().norm() >= options.keyframe_distance_m() ||
+             std::abs(keyframe_from_last_.theta) >= DegToRad(options.keyframe_angle_deg())) {
+    reference_scan_ = std::move(points);
+    keyframe_from_last_ = Pose2D();
+  }
+  return matched;
 }
 
 void FastSlam::Resample(const std::vector<double>& weights) {

@@ -38,6 +38,7 @@
 #include "common/map/line_map.h"
 #include "common/motion/diff_drive_model.h"
 #include "common/pose/pose_from_lines.h"
+#include "common/pose/scan_matcher.h"
 #include "common/sensor/pose_estimate.h"
 #include "common/sensor/sensor_data.h"
 #include "common/slam/data_association.h"
@@ -58,6 +59,7 @@ struct UpdateResult {
   int new_landmarks = 0;    // in the best particle
   int removed_landmarks = 0;  // in the best particle
   uint32_t landmarks = 0;   // in the best particle's map after the update
+  bool scan_matched = false;  // the motion prior was refined by scan matching
 };
 
 class FastSlam {
@@ -109,6 +111,10 @@ class FastSlam {
   const Eigen::Matrix3d& motion_covariance() const { return delta_covariance_; }
   uint64_t updates() const { return updates_; }
   uint64_t resamples() const { return resamples_; }
+  // Fused scans whose motion prior scan matching refined, and those where it was tried
+  // and refused (too few correspondences).
+  uint64_t scan_matches() const { return scan_matches_; }
+  uint64_t scan_match_refusals() const { return scan_match_refusals_; }
 
  private:
   struct Particle {
@@ -138,7 +144,12 @@ class FastSlam {
   double VisibleLength(const LineLandmark& landmark, const Pose2D& map_from_laser,
                        const LaserScan* scan) const;
   Eigen::Matrix3d PriorCovariance(const Pose2D& pose_at_update) const;
+  // Adds the floors of the motion prior (min_prior_sigma_*) to a covariance of (x, y, theta).
+  void AddPriorFloors(Eigen::Matrix3d* cov) const;
   void Resample(const std::vector<double>& weights);
+  // Refines delta_ and delta_covariance_ by matching `scan` against the keyframe's beams,
+  // and makes `scan` the next keyframe when the robot has moved far enough from it.
+  bool ScanMatchMotion(const LaserScan* scan);
 
   FastSlamOptions options_;
   DiffDriveModel motion_;
@@ -160,6 +171,10 @@ class FastSlam {
   int best_ = 0;
   uint64_t updates_ = 0;
   uint64_t resamples_ = 0;
+  uint64_t scan_matches_ = 0;
+  uint64_t scan_match_refusals_ = 0;
+  std::optional<ScanPoints> reference_scan_;  // beams of the keyframe (scan_match options)
+  Pose2D keyframe_from_last_;                 // the last fused scan's pose relative to it
   // Scratch reused across particles.
   std::vector<uint32_t> candidates_;
   std::vector<LineAssociation> associations_;

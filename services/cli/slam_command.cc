@@ -272,6 +272,11 @@ int RunSlam(const SlamFlags& flags) {
                  static_cast<unsigned long long>(fused),
                  static_cast<unsigned long long>(estimator->filter().resamples()),
                  estimator->filter().BestLandmarkCount(), static_cast<unsigned long long>(refused));
+    if (fastslam.scan_match().enabled()) {
+      std::fprintf(stderr, "mrslam slam: scan matching refined %llu fused scans' motion, refused %llu\n",
+                   static_cast<unsigned long long>(estimator->filter().scan_matches()),
+                   static_cast<unsigned long long>(estimator->filter().scan_match_refusals()));
+    }
   }
   return 0;
 }

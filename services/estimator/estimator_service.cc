@@ -428,6 +428,9 @@ void EstimatorService::PublishHealth(bool force) {
                       {"updates", static_cast<double>(stats.updates)},
                       {"update_time_ms_p50", update_time_.Percentile(0.5)},
                       {"inputs_late_held", static_cast<double>(LateHeldInputs(stats))},
+                      {"scan_matches", static_cast<double>(estimator_->filter().scan_matches())},
+                      {"scan_match_refusals",
+                       static_cast<double>(estimator_->filter().scan_match_refusals())},
                       {"poses_published", static_cast<double>(poses_published_)}};
   }
   health_.MaybePublish(report, WallClockNow(), force);

@@ -11,6 +11,8 @@
 #include "common/geometry/angle.h"
 #include "common/pose/araujo_pose.h"
 #include "common/pose/pose_from_lines.h"
+#include "common/pose/scan_matcher.h"
+#include "tests/support/wall_world.h"
 
 namespace mrslam {
 namespace {
@@ -86,10 +88,31 @@ void BM_Araujo(benchmark::State& state) {
   }
 }
 
+// Scan matching as FastSLAM runs it at a fused scan: two scans of a room 0.25 m apart, the
+// odometry prior off by 5 cm and 2 deg; `beams` beams over 180 deg (intel 180, fr079 361).
+void BM_MatchScans(benchmark::State& state) {
+  const std::vector<testing::Wall> room = {
+      {{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}}, {{6, 4}, {-4, 4}}, {{-4, 4}, {-4, -3}},
+      {{1, 1}, {2, 1}},    {{2, 1}, {2, 2}},  {{2, 2}, {1, 2}},  {{1, 2}, {1, 1}}};
+  const int beams = static_cast<int>(state.range(0));
+  const ScanMatchOptions options;
+  const Pose2D a(-2.0, -1.0, 0.2), motion(0.25, 0.02, DegToRad(5.0));
+  const ScanPoints reference = MakeScanPoints(testing::ScanWalls(room, a, Time(), beams), options);
+  const ScanPoints current =
+      MakeScanPoints(testing::ScanWalls(room, a * motion, Time(), beams), options);
+  const Pose2D prior(motion.x + 0.05, motion.y, motion.theta + DegToRad(2.0));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.01;
+  cov(2, 2) = DegToRad(3.0) * DegToRad(3.0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(MatchScans(reference, Pose2D(), current, prior, cov, options));
+  }
+}
+
 BENCHMARK(BM_LsPoseArticle)->Arg(2)->Arg(4)->Arg(8);
 BENCHMARK(BM_LsPoseNoPrior)->Arg(4);
 BENCHMARK(BM_LsPoseFusedWithPrior)->Arg(4);
 BENCHMARK(BM_Araujo)->Arg(2)->Arg(4)->Arg(8);
+BENCHMARK(BM_MatchScans)->Arg(181)->Arg(361);
 
 }  // namespace
 }  // namespace mrslam

@@ -11,6 +11,7 @@ namespace mrslam::slam {
 namespace {
 
 using testing::MapOf;
+using testing::ScanWalls;
 using testing::SeeWalls;
 using testing::Wall;
 
@@ -48,6 +49,47 @@ TEST_F(FastSlamTest, SubstepsMakeTheMotionCovarianceIndependentOfTheSplit) {
   options_.set_prediction_substep_s(0.005);
   EXPECT_NEAR(covariance(4)(1, 1), covariance(1)(1, 1), 1e-9 * lateral_one + 1e-15);
   EXPECT_NEAR(covariance(3)(0, 0), covariance(1)(0, 0), 0.01 * covariance(1)(0, 0));
+}
+
+TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
+  // The odometry says 0.5 m/s where the robot drives 0.4 m/s. FastSLAM 1.0 draws from the
+  // motion alone, so only scan matching of the raw beams can take the bias out.
+  const std::vector<Wall> room = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}}, {{6, 4}, {-4, 4}},
+                                  {{-4, 4}, {-4, -3}}, {{1, 1}, {2, 1}},  {{2, 1}, {2, 2}}};
+  auto final_error = [&](bool scan_match, bool give_scans, uint64_t* matches) {
+    options_.mutable_scan_match()->set_enabled(scan_match);
+    options_.mutable_scan_match()->set_point_sigma_m(0.03);
+    options_.set_min_prior_sigma_xy_m(1e-4);
+    options_.set_min_prior_sigma_theta_deg(1e-3);
+    // An odometry known to be poor: 5 cm of sigma per 0.25 m step.
+    options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
+    auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
+    Pose2D truth(-2.0, -1.0, 0.1);
+    slam->Initialize(Time::FromSeconds(0), truth);
+    for (int k = 0; k <= 10; ++k) {
+      const Time t = Time::FromSeconds(0.5 * k);
+      if (k > 0) {
+        slam->Predict(t, Eigen::Vector2d(0.5, 0.05));
+        truth = truth * Pose2D(0.2 * std::cos(0.0125), 0.2 * std::sin(0.0125), 0.025);
+      }
+      const LaserScan scan = ScanWalls(room, truth, t);
+      const UpdateResult result = slam->Update(SeeWalls(room, truth, t), give_scans ? &scan : nullptr);
+      EXPECT_TRUE(result.fused);
+      EXPECT_EQ(result.scan_matched, scan_match && give_scans && k > 0) << k;
+    }
+    *matches = slam->scan_matches();
+    return (slam->particle_pose(0).translation() - truth.translation()).norm();
+  };
+  uint64_t matches = 0;
+  const double without = final_error(false, true, &matches);
+  EXPECT_GT(without, 0.3);
+  EXPECT_EQ(matches, 0u);
+  const double with = final_error(true, true, &matches);
+  EXPECT_LT(with, 0.05);
+  EXPECT_EQ(matches, 10u);
+  // Without the raw scans there is nothing to match: the odometry stands alone.
+  EXPECT_GT(final_error(true, false, &matches), 0.3);
+  EXPECT_EQ(matches, 0u);
 }
 
 TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {

@@ -1,0 +1,185 @@
+#include "common/pose/scan_matcher.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "common/geometry/angle.h"
+
+namespace mrslam {
+namespace {
+
+// Neighbours on each side considered for a normal.
+constexpr int kNormalNeighbours = 4;
+// A normal needs this many points (the point included) ...
+constexpr int kMinNormalPoints = 3;
+// ... spread along a line: smallest over largest eigenvalue of their scatter.
+constexpr double kMaxFlatness = 0.04;
+
+Eigen::Vector2d NormalAt(const std::vector<Eigen::Vector2d>& points, int i, double radius) {
+  const int n = static_cast<int>(points.size());
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  int count = 0;
+  const int lo = std::max(0, i - kNormalNeighbours), hi = std::min(n - 1, i + kNormalNeighbours);
+  for (int j = lo; j <= hi; ++j) {
+    if ((points[j] - points[i]).norm() > radius) continue;
+    mean += points[j];
+    ++count;
+  }
+  if (count < kMinNormalPoints) return Eigen::Vector2d::Zero();
+  mean /= count;
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (int j = lo; j <= hi; ++j) {
+    if ((points[j] - points[i]).norm() > radius) continue;
+    const Eigen::Vector2d d = points[j] - mean;
+    scatter += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
+  const Eigen::Vector2d values = eigen.eigenvalues();  // increasing
+  if (values(1) <= 0.0 || values(0) > kMaxFlatness * values(1)) return Eigen::Vector2d::Zero();
+  return eigen.eigenvectors().col(0).normalized();
+}
+
+// Index of the reference point nearest to `p` (reference robot frame) among those with a
+// normal, within the bearing window around p's projection; -1 if none.
+int NearestReference(const ScanPoints& reference, const Pose2D& laser_from_robot, int window,
+                     const Eigen::Vector2d& p, double* distance2) {
+  const Eigen::Vector2d in_laser = laser_from_robot * p;
+  const double bearing = std::atan2(in_laser.y(), in_laser.x());
+  const int n = static_cast<int>(reference.bearings.size());
+  const int center = static_cast<int>(
+      std::lower_bound(reference.bearings.begin(), reference.bearings.end(), bearing) -
+      reference.bearings.begin());
+  int best = -1;
+  double best_d2 = 0.0;
+  for (int j = std::max(0, center - window); j < std::min(n, center + window + 1); ++j) {
+    if (reference.normals[j].isZero()) continue;
+    const double d2 = (reference.points[j] - p).squaredNorm();
+    if (best < 0 || d2 < best_d2) {
+      best = j;
+      best_d2 = d2;
+    }
+  }
+  *distance2 = best_d2;
+  return best;
+}
+
+}  // namespace
+
+ScanPoints MakeScanPoints(const LaserScan& scan, const ScanMatchOptions& options) {
+  ScanPoints out;
+  out.robot_from_laser = scan.robot_from_laser;
+  out.angle_increment = scan.angle_increment;
+  const double max_range = std::min<double>(options.max_range_m(), scan.range_max);
+  for (size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r) || r < scan.range_min || r >= max_range || r <= 0.0) continue;
+    const double bearing = scan.angle_min + scan.angle_increment * static_cast<double>(i);
+    out.bearings.push_back(bearing);
+    out.points.push_back(scan.robot_from_laser *
+                         Eigen::Vector2d(r * std::cos(bearing), r * std::sin(bearing)));
+  }
+  out.normals.resize(out.points.size());
+  for (size_t i = 0; i < out.points.size(); ++i) {
+    out.normals[i] = NormalAt(out.points, static_cast<int>(i), options.normal_radius_m());
+  }
+  return out;
+}
+
+std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& reference_from_base,
+                                    const ScanPoints& current, const Pose2D& prior_mean,
+                                    const Eigen::Matrix3d& prior_covariance,
+                                    const ScanMatchOptions& options) {
+  if (reference.points.empty() || current.points.empty()) return std::nullopt;
+  const Eigen::Matrix3d prior_info_full = prior_covariance.inverse();
+  if (!prior_info_full.allFinite()) return std::nullopt;
+  // With floors, the beams are matched under a prior weakened a hundredfold (it only keeps
+  // unconstrained directions in place) and the match is fused with the full prior after.
+  const bool floored = options.min_sigma_xy_m() > 0.0 || options.min_sigma_theta_deg() > 0.0;
+  constexpr double kWeakening = 100.0;
+  const Eigen::Matrix3d prior_info = floored ? prior_info_full / kWeakening : prior_info_full;
+  const Pose2D laser_from_robot = reference.robot_from_laser.inverse();
+  const double increment = std::abs(reference.angle_increment) > 1e-6
+                               ? std::abs(reference.angle_increment)
+                               : DegToRad(1.0);
+  const int window =
+      std::max(1, static_cast<int>(std::ceil(DegToRad(options.search_window_deg()) / increment)));
+  const double inv_var = 1.0 / (options.point_sigma_m() * options.point_sigma_m());
+  const int stride = options.current_stride();
+  const double cb = std::cos(reference_from_base.theta), sb = std::sin(reference_from_base.theta);
+  const int iterations = options.iterations();
+  const int shrink_iterations = std::max(1, iterations / 2);
+
+  Eigen::Vector3d x = prior_mean.vector();
+  Eigen::Matrix3d hessian = prior_info;
+  ScanMatch match;
+  for (int it = 0; it < iterations; ++it) {
+    const double fraction = std::min(1.0, static_cast<double>(it) / shrink_iterations);
+    const double limit =
+        options.max_correspondence_m() +
+        (options.min_correspondence_m() - options.max_correspondence_m()) * fraction;
+    const Pose2D t(x.x(), x.y(), x.z());
+    const Pose2D reference_from_current = reference_from_base * t;
+    const double c = std::cos(t.theta), s = std::sin(t.theta);
+    const Eigen::Vector3d prior_error(x.x() - prior_mean.x, x.y() - prior_mean.y,
+                                      AngleDifference(x.z(), prior_mean.theta));
+    hessian = prior_info;
+    Eigen::Vector3d gradient = prior_info * prior_error;
+    int inliers = 0, usable = 0;
+    double sum_r2 = 0.0;
+    for (size_t i = 0; i < current.points.size(); i += stride) {
+      ++usable;
+      const Eigen::Vector2d& p = current.points[i];
+      const Eigen::Vector2d q = reference_from_current * p;
+      double d2 = 0.0;
+      const int j = NearestReference(reference, laser_from_robot, window, q, &d2);
+      if (j < 0 || d2 > limit * limit) continue;
+      const Eigen::Vector2d& n = reference.normals[j];
+      const double r = n.dot(q - reference.points[j]);
+      // r = n^T (A (R(theta) p + t) - q_j) for A = reference_from_base: the derivatives
+      // take the normal into the base frame.
+      const Eigen::Vector2d nb(cb * n.x() + sb * n.y(), -sb * n.x() + cb * n.y());
+      const Eigen::Vector3d jac(
+          nb.x(), nb.y(), nb.x() * (-s * p.x() - c * p.y()) + nb.y() * (c * p.x() - s * p.y()));
+      const double w = std::abs(r) <= options.huber_m() ? 1.0 : options.huber_m() / std::abs(r);
+      hessian += w * inv_var * jac * jac.transpose();
+      gradient += w * inv_var * r * jac;
+      ++inliers;
+      sum_r2 += r * r;
+    }
+    match.inliers = inliers;
+    match.usable = usable;
+    match.rms_m = inliers > 0 ? std::sqrt(sum_r2 / inliers) : 0.0;
+    const Eigen::Vector3d step = -hessian.ldlt().solve(gradient);
+    if (!step.allFinite()) return std::nullopt;
+    x += step;
+    if (fraction >= 1.0 && step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6) break;
+  }
+  if (match.inliers < options.min_inliers() ||
+      match.inliers < options.min_inlier_fraction() * match.usable) {
+    return std::nullopt;
+  }
+  if (floored) {
+    // The beams' own covariance, floored, fused with the prior in covariance form (a
+    // direction the beams leave open keeps the prior: its covariance there is huge).
+    Eigen::Matrix3d beams_cov = (hessian - prior_info).inverse();
+    const double sxy = options.min_sigma_xy_m(), sth = DegToRad(options.min_sigma_theta_deg());
+    beams_cov(0, 0) += sxy * sxy;
+    beams_cov(1, 1) += sxy * sxy;
+    beams_cov(2, 2) += sth * sth;
+    if (!beams_cov.allFinite()) return std::nullopt;
+    const Eigen::Vector3d innovation(x.x() - prior_mean.x, x.y() - prior_mean.y,
+                                     AngleDifference(x.z(), prior_mean.theta));
+    const Eigen::Matrix3d gain = prior_covariance * (prior_covariance + beams_cov).inverse();
+    x = prior_mean.vector() + gain * innovation;
+    hessian = ((Eigen::Matrix3d::Identity() - gain) * prior_covariance).inverse();
+  }
+  match.base_from_current = Pose2D(x.x(), x.y(), x.z());
+  const Eigen::Matrix3d covariance = hessian.inverse();
+  match.covariance = 0.5 * (covariance + covariance.transpose());
+  if (!match.covariance.allFinite()) return std::nullopt;
+  return match;
+}
+
+}  // namespace mrslam

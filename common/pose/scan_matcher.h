@@ -1,0 +1,59 @@
+#ifndef MRSLAM_COMMON_POSE_SCAN_MATCHER_H_
+#define MRSLAM_COMMON_POSE_SCAN_MATCHER_H_
+
+// Point-to-line scan matching (ICP) of two raw laser scans, fused with a Gaussian prior
+// on their relative pose (the odometry's motion between them): a maximum a posteriori
+// estimate, so that a direction the scans cannot fix (along a corridor) keeps the prior.
+//
+// Why, next to the line features: a scan yields 3-6 walls, but 180-360 beams. The beams
+// of two scans 0.2 m apart fix their relative pose to about a centimetre and a few tenths
+// of a degree wherever there is structure, which is what keeps a particle filter's
+// odometry from drifting between loop closures (GMapping's scan-matched proposal does the
+// same against its grid). Pure: no I/O, no state.
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "common/geometry/pose2d.h"
+#include "common/pose/scan_match_options.pb.h"
+#include "common/sensor/sensor_data.h"
+
+namespace mrslam {
+
+// The usable beam end points of one scan in the robot frame, in beam order, with a unit
+// normal for each point whose neighbours lie on a line (zero where they do not).
+struct ScanPoints {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<Eigen::Vector2d> normals;
+  std::vector<double> bearings;  // rad, in the laser frame, increasing
+  Pose2D robot_from_laser;
+  double angle_increment = 0.0;
+};
+
+// Drops invalid beams (NaN, below range_min, at or beyond range_max or max_range_m).
+ScanPoints MakeScanPoints(const LaserScan& scan, const ScanMatchOptions& options);
+
+struct ScanMatch {
+  Pose2D base_from_current;  // the robot at the current scan, in the base frame
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of (x, y, theta), posterior
+  int inliers = 0;     // correspondences within the final distance limit
+  int usable = 0;      // points of the current scan that were tried
+  double rms_m = 0.0;  // of the inliers' point-to-line residuals
+};
+
+// Matches `current` against `reference`, for the pose base_from_current, starting at and
+// regularised by the prior N(prior_mean, prior_covariance) on it (prior_covariance must be
+// positive definite). The base frame is where the motion prior lives (the last fused scan);
+// `reference_from_base` places it in the reference scan's frame (identity when the
+// reference is that scan; a keyframe's pose relative to it otherwise, taken as exact).
+// nullopt when too few points correspond (min_inliers, min_inlier_fraction): the caller
+// keeps its prior.
+std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& reference_from_base,
+                                    const ScanPoints& current, const Pose2D& prior_mean,
+                                    const Eigen::Matrix3d& prior_covariance,
+                                    const ScanMatchOptions& options);
+
+}  // namespace mrslam
+
+#endif  // MRSLAM_COMMON_POSE_SCAN_MATCHER_H_

@@ -1,0 +1,180 @@
+#include "common/pose/scan_matcher.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "common/geometry/angle.h"
+#include "tests/support/wall_world.h"
+
+namespace mrslam {
+namespace {
+
+using testing::ScanWalls;
+using testing::Wall;
+
+// An 8 m x 6 m room with a pillar: structure in both directions.
+std::vector<Wall> Room() {
+  return {{{-4, -3}, {4, -3}},    {{4, -3}, {4, 3}},      {{4, 3}, {-4, 3}},
+          {{-4, 3}, {-4, -3}},    {{1, 0.5}, {1.6, 0.5}}, {{1.6, 0.5}, {1.6, 1.1}},
+          {{1.6, 1.1}, {1, 1.1}}, {{1, 1.1}, {1, 0.5}}};
+}
+
+// A corridor 2 m wide, far longer than the laser's range: nothing fixes the position along it.
+std::vector<Wall> Corridor() { return {{{-100, -1}, {100, -1}}, {{100, 1}, {-100, 1}}}; }
+
+Eigen::Matrix3d Diagonal(double sigma_xy, double sigma_theta_deg) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov(0, 0) = cov(1, 1) = sigma_xy * sigma_xy;
+  cov(2, 2) = std::pow(DegToRad(sigma_theta_deg), 2);
+  return cov;
+}
+
+ScanPoints PointsAt(const std::vector<Wall>& walls, const Pose2D& pose) {
+  ScanMatchOptions options;
+  return MakeScanPoints(ScanWalls(walls, pose, Time()), options);
+}
+
+TEST(MakeScanPointsTest, DropsInvalidBeamsAndGivesWallPointsNormals) {
+  LaserScan scan = ScanWalls(Room(), Pose2D(-2, 0, 0), Time());
+  const size_t beams = scan.ranges.size();
+  scan.ranges[10] = std::nanf("");
+  scan.ranges[11] = 0.01f;           // below range_min
+  scan.ranges[12] = scan.range_max;  // a max-range reading: no return
+  const ScanPoints points = MakeScanPoints(scan, ScanMatchOptions());
+  EXPECT_EQ(points.points.size(), beams - 3);
+  int with_normal = 0;
+  for (size_t i = 0; i < points.points.size(); ++i) {
+    if (points.normals[i].isZero()) continue;
+    ++with_normal;
+    EXPECT_NEAR(points.normals[i].norm(), 1.0, 1e-9);
+  }
+  // Nearly every point lies on a straight wall; corners and the pillar's edges do not.
+  EXPECT_GT(with_normal, static_cast<int>(0.8 * points.points.size()));
+}
+
+// The options the filter may run with: beams at face value, and floored.
+std::vector<ScanMatchOptions> Variants() {
+  ScanMatchOptions plain, floored;
+  floored.set_min_sigma_xy_m(0.01);
+  floored.set_min_sigma_theta_deg(0.2);
+  return {plain, floored};
+}
+
+TEST(MatchScansTest, RecoversTheMotionBetweenTwoScansOfARoom) {
+  const Pose2D a(-2.0, -0.5, 0.3);
+  const Pose2D motion(0.25, 0.06, DegToRad(6.0));
+  const Pose2D b = a * motion;
+  // The odometry is off by 12 cm, 8 cm and 3 deg; its prior is loose.
+  const Pose2D prior(motion.x - 0.12, motion.y + 0.08, motion.theta + DegToRad(3.0));
+  int variant = 0;
+  for (const ScanMatchOptions& options : Variants()) {
+    SCOPED_TRACE(variant++);
+    const std::optional<ScanMatch> match = MatchScans(
+        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), b), prior, Diagonal(0.3, 10.0), options);
+    ASSERT_TRUE(match.has_value());
+    EXPECT_NEAR(match->base_from_current.x, motion.x, 0.005);
+    EXPECT_NEAR(match->base_from_current.y, motion.y, 0.005);
+    EXPECT_NEAR(match->base_from_current.theta, motion.theta, DegToRad(0.1));
+    EXPECT_GT(match->inliers, 0.8 * match->usable);
+    EXPECT_LT(match->rms_m, 0.005);
+    // Far more certain than the prior in every direction.
+    EXPECT_LT(match->covariance(0, 0), 0.01 * 0.09);
+    EXPECT_LT(match->covariance(1, 1), 0.01 * 0.09);
+  }
+}
+
+TEST(MatchScansTest, FloorsBoundTheCertaintyOfAMatch) {
+  const Pose2D a(-2.0, -0.5, 0.3);
+  const Pose2D motion(0.25, 0.06, DegToRad(6.0));
+  const Eigen::Matrix3d prior_cov = Diagonal(0.05, 2.0);
+  ScanMatchOptions options;
+  const std::optional<ScanMatch> plain = MatchScans(
+      PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), motion, prior_cov, options);
+  options.set_min_sigma_xy_m(0.02);
+  options.set_min_sigma_theta_deg(0.5);
+  const std::optional<ScanMatch> floored = MatchScans(
+      PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), motion, prior_cov, options);
+  ASSERT_TRUE(plain.has_value());
+  ASSERT_TRUE(floored.has_value());
+  // The prior fused with a measurement no better than the floor: variance at least
+  // (1 / prior + 1 / floor)^-1, where 361 beams at face value give far less.
+  const double xy_bound = 1.0 / (1.0 / (0.05 * 0.05) + 1.0 / (0.02 * 0.02));
+  const double theta_bound =
+      1.0 / (1.0 / std::pow(DegToRad(2.0), 2) + 1.0 / std::pow(DegToRad(0.5), 2));
+  EXPECT_LT(plain->covariance(0, 0), 0.5 * xy_bound);
+  EXPECT_GE(floored->covariance(0, 0), 0.99 * xy_bound);
+  EXPECT_GE(floored->covariance(1, 1), 0.99 * xy_bound);
+  EXPECT_GE(floored->covariance(2, 2), 0.99 * theta_bound);
+  EXPECT_NEAR(floored->base_from_current.x, motion.x, 0.005);
+}
+
+TEST(MatchScansTest, KeepsThePriorAlongACorridor) {
+  const Pose2D a(0.0, 0.2, 0.0);
+  const Pose2D motion(0.4, -0.1, DegToRad(4.0));
+  const Pose2D b = a * motion;
+  // The odometry says 0.3 m ahead where the robot moved 0.4 m: the walls cannot tell.
+  const Pose2D prior(0.3, -0.05, DegToRad(2.0));
+  const Eigen::Matrix3d prior_cov = Diagonal(0.1, 5.0);
+  int variant = 0;
+  for (const ScanMatchOptions& options : Variants()) {
+    SCOPED_TRACE(variant++);
+    const std::optional<ScanMatch> match = MatchScans(
+        PointsAt(Corridor(), a), Pose2D(), PointsAt(Corridor(), b), prior, prior_cov, options);
+    ASSERT_TRUE(match.has_value());
+    // Across the corridor and in heading the walls decide ...
+    const Pose2D in_a = a * match->base_from_current;
+    EXPECT_NEAR(in_a.y, b.y, 0.005);
+    EXPECT_NEAR(in_a.theta, b.theta, DegToRad(0.1));
+    // ... along it the prior stands, with its own uncertainty: no collapse.
+    EXPECT_NEAR(in_a.x, (a * prior).x, 0.02);
+    EXPECT_GT(match->covariance(0, 0), 0.5 * prior_cov(0, 0));
+    EXPECT_LT(match->covariance(1, 1), 0.05 * prior_cov(1, 1));
+  }
+}
+
+TEST(MatchScansTest, MatchesAgainstAKeyframeSomeScansBack) {
+  // The keyframe was taken at k; the last fused scan at k * keyframe_from_last; the motion
+  // prior and the result are relative to that last scan.
+  const Pose2D k(-2.5, -1.0, 0.2);
+  const Pose2D keyframe_from_last(0.6, 0.1, DegToRad(8.0));
+  const Pose2D motion(0.3, -0.04, DegToRad(-5.0));
+  const Pose2D current = k * keyframe_from_last * motion;
+  const Pose2D prior(motion.x + 0.1, motion.y - 0.06, motion.theta - DegToRad(2.5));
+  const std::optional<ScanMatch> match =
+      MatchScans(PointsAt(Room(), k), keyframe_from_last, PointsAt(Room(), current), prior,
+                 Diagonal(0.3, 10.0), ScanMatchOptions());
+  ASSERT_TRUE(match.has_value());
+  EXPECT_NEAR(match->base_from_current.x, motion.x, 0.005);
+  EXPECT_NEAR(match->base_from_current.y, motion.y, 0.005);
+  EXPECT_NEAR(match->base_from_current.theta, motion.theta, DegToRad(0.1));
+  // The same scans with the keyframe taken as the base would put the robot elsewhere.
+  const std::optional<ScanMatch> wrong_base =
+      MatchScans(PointsAt(Room(), k), Pose2D(), PointsAt(Room(), current), prior,
+                 Diagonal(0.3, 10.0), ScanMatchOptions());
+  EXPECT_TRUE(!wrong_base || std::abs(wrong_base->base_from_current.x - motion.x) > 0.1);
+}
+
+TEST(MatchScansTest, RefusesScansThatDoNotOverlap) {
+  // The current scan sees a room 30 m away from where the prior puts it.
+  std::vector<Wall> far_room;
+  for (const Wall& w : Room())
+    far_room.push_back({w.a + Eigen::Vector2d(30, 0), w.b + Eigen::Vector2d(30, 0)});
+  const std::optional<ScanMatch> match = MatchScans(
+      PointsAt(Room(), Pose2D(0, 0, 0)), Pose2D(), PointsAt(far_room, Pose2D(30, 1.5, 2.0)),
+      Pose2D(), Diagonal(0.1, 5.0), ScanMatchOptions());
+  EXPECT_FALSE(match.has_value());
+}
+
+TEST(MatchScansTest, RefusesAnEmptyScan) {
+  LaserScan empty = ScanWalls(Room(), Pose2D(), Time());
+  for (float& r : empty.ranges) r = std::nanf("");
+  EXPECT_FALSE(MatchScans(PointsAt(Room(), Pose2D()), Pose2D(),
+                          MakeScanPoints(empty, ScanMatchOptions()), Pose2D(), Diagonal(0.1, 5.0),
+                          ScanMatchOptions())
+                   .has_value());
+}
+
+}  // namespace
+}  // namespace mrslam
