@@ -10,7 +10,11 @@
 namespace mrslam {
 namespace {
 
-// Neighbours on each side considered for a normal.
+// Neighbours on each side considered for a normal (and within normal_radius_m). Few, on
+// purpose: on a near wall the beams are millimetres apart and the range noise then fails
+// the flatness test, so near points seldom become references and a near wall (or a person
+// beside the robot) does not outweigh the far structure that fixes the heading. Fitting over
+// the whole radius instead made fr079 2.44 m and mit-csail 0.84 m over ten seeds (README).
 constexpr int kNormalNeighbours = 4;
 // A normal needs this many points (the point included) ...
 constexpr int kMinNormalPoints = 3;
