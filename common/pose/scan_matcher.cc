@@ -75,14 +75,26 @@ ScanPoints MakeScanPoints(const LaserScan& scan, const ScanMatchOptions& options
   ScanPoints out;
   out.robot_from_laser = scan.robot_from_laser;
   out.angle_increment = scan.angle_increment;
-  const double max_range = std::min<double>(options.max_range_m(), scan.range_max);
+  // A scan without a sensible maximum (unset, 0) is limited by max_range_m alone.
+  const double max_range = scan.range_max > scan.range_min
+                               ? std::min<double>(options.max_range_m(), scan.range_max)
+                               : options.max_range_m();
+  // Bearings wrapped into (-pi, pi] and in increasing order (the correspondence search
+  // bisects them), whatever the scanner's start angle and direction. A 360-degree scanner
+  // loses only the neighbours across the seam at -pi.
+  std::vector<std::pair<double, Eigen::Vector2d>> beams;
+  beams.reserve(scan.ranges.size());
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     if (!std::isfinite(r) || r < scan.range_min || r >= max_range || r <= 0.0) continue;
-    const double bearing = scan.angle_min + scan.angle_increment * static_cast<double>(i);
+    const double bearing = WrapAngle(scan.angle_min + scan.angle_increment * static_cast<double>(i));
+    beams.emplace_back(bearing, Eigen::Vector2d(r * std::cos(bearing), r * std::sin(bearing)));
+  }
+  std::stable_sort(beams.begin(), beams.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [bearing, in_laser] : beams) {
     out.bearings.push_back(bearing);
-    out.points.push_back(scan.robot_from_laser *
-                         Eigen::Vector2d(r * std::cos(bearing), r * std::sin(bearing)));
+    out.points.push_back(scan.robot_from_laser * in_laser);
   }
   out.normals.resize(out.points.size());
   for (size_t i = 0; i < out.points.size(); ++i) {
@@ -165,19 +177,19 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
     return std::nullopt;
   }
   if (floored) {
-    // The beams' own covariance, floored, fused with the prior in covariance form (a
-    // direction the beams leave open keeps the prior: its covariance there is huge).
-    Eigen::Matrix3d beams_cov = (hessian - prior_info).inverse();
+    // The beams' own information B (singular along a corridor), floored, B_f = (B^-1 + F)^-1
+    // = B (I + F B)^-1, fused with the full prior in information form: a direction the
+    // beams leave open keeps the prior, and no singular matrix is inverted.
+    const Eigen::Matrix3d beams_info = hessian - prior_info;
     const double sxy = options.min_sigma_xy_m(), sth = DegToRad(options.min_sigma_theta_deg());
-    beams_cov(0, 0) += sxy * sxy;
-    beams_cov(1, 1) += sxy * sxy;
-    beams_cov(2, 2) += sth * sth;
-    if (!beams_cov.allFinite()) return std::nullopt;
+    const Eigen::Matrix3d floor = Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+    const Eigen::Matrix3d floored_info =
+        beams_info * (Eigen::Matrix3d::Identity() + floor * beams_info).inverse();
     const Eigen::Vector3d innovation(x.x() - prior_mean.x, x.y() - prior_mean.y,
                                      AngleDifference(x.z(), prior_mean.theta));
-    const Eigen::Matrix3d gain = prior_covariance * (prior_covariance + beams_cov).inverse();
-    x = prior_mean.vector() + gain * innovation;
-    hessian = ((Eigen::Matrix3d::Identity() - gain) * prior_covariance).inverse();
+    hessian = prior_info_full + floored_info;
+    x = prior_mean.vector() + hessian.ldlt().solve(floored_info * innovation);
+    if (!x.allFinite()) return std::nullopt;
   }
   match.base_from_current = Pose2D(x.x(), x.y(), x.z());
   const Eigen::Matrix3d covariance = hessian.inverse();

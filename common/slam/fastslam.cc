@@ -109,6 +109,7 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
   scan_matches_ = scan_match_refusals_ = 0;
   reference_scan_.reset();
   keyframe_from_last_ = Pose2D();
+  last_fused_time_ = stamp;
   initialized_ = true;
 }
 
@@ -383,6 +384,7 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
     }
     result.scan_matched = ScanMatchMotion(scan);
   }
+  last_fused_time_ = time_;
 
   // Per-line likelihood floor: the density at the floor's Mahalanobis distance for an
   // innovation covariance of twice the line's noise (a landmark about as uncertain as
@@ -447,6 +449,18 @@ bool FastSlam::ScanMatchMotion(const LaserScan* scan) {
     const std::optional<ScanMatch> match =
         MatchScans(*reference_scan_, keyframe_from_last_, *points, delta_, prior, options);
     if (match) {
+      // The trajectory rows of the scans skipped since the last fused one carry the
+      // odometry's motion; spread the match's correction over them by time, so that the
+      // path does not jump at the fused scan.
+      const Pose2D correction = RelativePose(delta_, match->base_from_current);
+      const double span = SecondsBetween(last_fused_time_, time_);
+      for (StampedOffset& row : pending_) {
+        const double f = span > 0.0
+                             ? std::clamp(SecondsBetween(last_fused_time_, row.stamp) / span, 0.0, 1.0)
+                             : 1.0;
+        row.parent_from_robot =
+            row.parent_from_robot * Pose2D(f * correction.x, f * correction.y, f * correction.theta);
+      }
       delta_ = match->base_from_current;
       delta_covariance_ = match->covariance;
       keyframe_from_last_ = keyframe_from_last_ * delta_;
@@ -456,11 +470,14 @@ bool FastSlam::ScanMatchMotion(const LaserScan* scan) {
       ++scan_match_refusals_;
     }
   }
+  const bool keyframes = options.keyframe_distance_m() > 0.0 || options.keyframe_angle_deg() > 0.0;
   if (!points) {
     reference_scan_.reset();
-  } else if (!matched ||
-             keyframe_from_last_.translation().norm() >= options.keyframe_distance_m() ||
-             std::abs(keyframe_from_last_.theta) >= DegToRad(options.keyframe_angle_deg())) {
+  } else if (!matched || !keyframes ||
+             (options.keyframe_distance_m() > 0.0 &&
+              keyframe_from_last_.translation().norm() >= options.keyframe_distance_m()) ||
+             (options.keyframe_angle_deg() > 0.0 &&
+              std::abs(keyframe_from_last_.theta) >= DegToRad(options.keyframe_angle_deg()))) {
     reference_scan_ = std::move(points);
     keyframe_from_last_ = Pose2D();
   }

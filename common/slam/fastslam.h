@@ -175,6 +175,7 @@ class FastSlam {
   uint64_t scan_match_refusals_ = 0;
   std::optional<ScanPoints> reference_scan_;  // beams of the keyframe (scan_match options)
   Pose2D keyframe_from_last_;                 // the last fused scan's pose relative to it
+  Time last_fused_time_;
   // Scratch reused across particles.
   std::vector<uint32_t> candidates_;
   std::vector<LineAssociation> associations_;

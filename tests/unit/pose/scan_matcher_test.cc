@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -62,6 +63,29 @@ std::vector<ScanMatchOptions> Variants() {
   return {plain, floored};
 }
 
+TEST(MakeScanPointsTest, AScanWithoutAMaximumRangeKeepsItsBeams) {
+  LaserScan scan = ScanWalls(Room(), Pose2D(-2, 0, 0), Time());
+  const ScanPoints with_max = MakeScanPoints(scan, ScanMatchOptions());
+  scan.range_max = 0.0;  // unset
+  EXPECT_EQ(MakeScanPoints(scan, ScanMatchOptions()).points.size(), with_max.points.size());
+}
+
+TEST(MakeScanPointsTest, ABackwardScanGivesTheSamePoints) {
+  // A scanner that sweeps right to left: same beams, reverse order, negative increment.
+  const LaserScan forward = ScanWalls(Room(), Pose2D(-2, 0, 0.3), Time());
+  LaserScan backward = forward;
+  backward.angle_min = forward.angle_min + forward.angle_increment * (forward.ranges.size() - 1);
+  backward.angle_increment = -forward.angle_increment;
+  std::reverse(backward.ranges.begin(), backward.ranges.end());
+  const ScanPoints a = MakeScanPoints(forward, ScanMatchOptions());
+  const ScanPoints b = MakeScanPoints(backward, ScanMatchOptions());
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_NEAR((a.points[i] - b.points[i]).norm(), 0.0, 1e-9) << i;
+    EXPECT_LE(b.bearings[i], i + 1 < b.bearings.size() ? b.bearings[i + 1] : 10.0);
+  }
+}
+
 TEST(MatchScansTest, RecoversTheMotionBetweenTwoScansOfARoom) {
   const Pose2D a(-2.0, -0.5, 0.3);
   const Pose2D motion(0.25, 0.06, DegToRad(6.0));
@@ -82,6 +106,7 @@ TEST(MatchScansTest, RecoversTheMotionBetweenTwoScansOfARoom) {
     // Far more certain than the prior in every direction.
     EXPECT_LT(match->covariance(0, 0), 0.01 * 0.09);
     EXPECT_LT(match->covariance(1, 1), 0.01 * 0.09);
+    EXPECT_LT(match->covariance(2, 2), 0.01 * std::pow(DegToRad(10.0), 2));
   }
 }
 
@@ -99,7 +124,7 @@ TEST(MatchScansTest, FloorsBoundTheCertaintyOfAMatch) {
   ASSERT_TRUE(plain.has_value());
   ASSERT_TRUE(floored.has_value());
   // The prior fused with a measurement no better than the floor: variance at least
-  // (1 / prior + 1 / floor)^-1, where 361 beams at face value give far less.
+  // (1 / prior + 1 / floor)^-1, where 181 beams at face value give far less.
   const double xy_bound = 1.0 / (1.0 / (0.05 * 0.05) + 1.0 / (0.02 * 0.02));
   const double theta_bound =
       1.0 / (1.0 / std::pow(DegToRad(2.0), 2) + 1.0 / std::pow(DegToRad(0.5), 2));
@@ -157,7 +182,8 @@ TEST(MatchScansTest, MatchesAgainstAKeyframeSomeScansBack) {
 }
 
 TEST(MatchScansTest, RefusesScansThatDoNotOverlap) {
-  // The current scan sees a room 30 m away from where the prior puts it.
+  // The current scan is of another room, seen from 1.5 m off and turned 115 deg from where
+  // the prior puts it: nothing corresponds.
   std::vector<Wall> far_room;
   for (const Wall& w : Room())
     far_room.push_back({w.a + Eigen::Vector2d(30, 0), w.b + Eigen::Vector2d(30, 0)});

@@ -56,8 +56,10 @@ TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
   // motion alone, so only scan matching of the raw beams can take the bias out.
   const std::vector<Wall> room = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}}, {{6, 4}, {-4, 4}},
                                   {{-4, 4}, {-4, -3}}, {{1, 1}, {2, 1}},  {{2, 1}, {2, 2}}};
-  auto final_error = [&](bool scan_match, bool give_scans, uint64_t* matches) {
+  auto final_error = [&](bool scan_match, bool give_scans, uint64_t* matches,
+                         double keyframe_distance = 0.0) {
     options_.mutable_scan_match()->set_enabled(scan_match);
+    options_.mutable_scan_match()->set_keyframe_distance_m(keyframe_distance);
     options_.mutable_scan_match()->set_point_sigma_m(0.03);
     options_.set_min_prior_sigma_xy_m(1e-4);
     options_.set_min_prior_sigma_theta_deg(1e-3);
@@ -87,9 +89,46 @@ TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
   const double with = final_error(true, true, &matches);
   EXPECT_LT(with, 0.05);
   EXPECT_EQ(matches, 10u);
+  // Against keyframes 0.5 m apart (one threshold set, the other left at 0), as well.
+  EXPECT_LT(final_error(true, true, &matches, 0.5), 0.05);
+  EXPECT_EQ(matches, 10u);
   // Without the raw scans there is nothing to match: the odometry stands alone.
   EXPECT_GT(final_error(true, false, &matches), 0.3);
   EXPECT_EQ(matches, 0u);
+}
+
+TEST_F(FastSlamTest, ScanMatchingAlsoCorrectsTheRowsOfTheScansBetweenUpdates) {
+  // Scans every 0.1 s, 4 cm apart, where the odometry says 5 cm: one in four is fused (at
+  // 0.2 m of odometry), the others only get a trajectory row, from the odometry.
+  const std::vector<Wall> room = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}}, {{6, 4}, {-4, 4}},
+                                  {{-4, 4}, {-4, -3}}, {{1, 1}, {2, 1}},  {{2, 1}, {2, 2}}};
+  options_.mutable_scan_match()->set_enabled(true);
+  options_.mutable_scan_match()->set_point_sigma_m(0.03);
+  options_.set_min_prior_sigma_xy_m(1e-4);
+  options_.set_min_prior_sigma_theta_deg(1e-3);
+  options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
+  auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
+  Pose2D truth(-2.0, -1.0, 0.1);
+  slam->Initialize(Time::FromSeconds(0), truth);
+  std::vector<Pose2D> truths;
+  for (int k = 0; k <= 20; ++k) {
+    const Time t = Time::FromSeconds(0.1 * k);
+    if (k > 0) {
+      slam->Predict(t, Eigen::Vector2d(0.5, 0.0));
+      truth = truth * Pose2D(0.04, 0.0, 0.0);
+    }
+    truths.push_back(truth);
+    const LaserScan scan = ScanWalls(room, truth, t);
+    EXPECT_EQ(slam->Update(SeeWalls(room, truth, t), &scan).fused, k % 4 == 0) << k;
+  }
+  const std::vector<PathPose> path = slam->BestPath();
+  ASSERT_EQ(path.size(), truths.size());
+  double worst = 0.0;
+  for (size_t k = 0; k < path.size(); ++k) {
+    worst = std::max(worst, (path[k].map_from_robot.translation() - truths[k].translation()).norm());
+  }
+  // Uncorrected, the row before each fused scan would be 3 x 1 cm ahead.
+  EXPECT_LT(worst, 0.02);
 }
 
 TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {
