@@ -87,7 +87,8 @@ ScanPoints MakeScanPoints(const LaserScan& scan, const ScanMatchOptions& options
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     if (!std::isfinite(r) || r < scan.range_min || r >= max_range || r <= 0.0) continue;
-    const double bearing = WrapAngle(scan.angle_min + scan.angle_increment * static_cast<double>(i));
+    const double bearing =
+        WrapAngle(scan.angle_min + scan.angle_increment * static_cast<double>(i));
     beams.emplace_back(bearing, Eigen::Vector2d(r * std::cos(bearing), r * std::sin(bearing)));
   }
   std::stable_sort(beams.begin(), beams.end(),

@@ -455,11 +455,10 @@ bool FastSlam::ScanMatchMotion(const LaserScan* scan) {
       const Pose2D correction = RelativePose(delta_, match->base_from_current);
       const double span = SecondsBetween(last_fused_time_, time_);
       for (StampedOffset& row : pending_) {
-        const double f = span > 0.0
-                             ? std::clamp(SecondsBetween(last_fused_time_, row.stamp) / span, 0.0, 1.0)
-                             : 1.0;
-        row.parent_from_robot =
-            row.parent_from_robot * Pose2D(f * correction.x, f * correction.y, f * correction.theta);
+        const double since = SecondsBetween(last_fused_time_, row.stamp);
+        const double f = span > 0.0 ? std::clamp(since / span, 0.0, 1.0) : 1.0;
+        row.parent_from_robot = row.parent_from_robot *
+                                Pose2D(f * correction.x, f * correction.y, f * correction.theta);
       }
       delta_ = match->base_from_current;
       delta_covariance_ = match->covariance;

@@ -17,6 +17,10 @@ using testing::Wall;
 
 const std::vector<Wall> kRoom = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}},
                                  {{6, 4}, {-4, 4}}, {{-4, 4}, {-4, -3}}};
+// A room with a corner inside, for the scan matcher (a bare box is symmetric in x).
+const std::vector<Wall> kRoomWithCorner = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}},
+                                           {{6, 4}, {-4, 4}},   {{-4, 4}, {-4, -3}},
+                                           {{1, 1}, {2, 1}},    {{2, 1}, {2, 2}}};
 const std::vector<Wall> kCorridor = {{{-30, -1}, {30, -1}}, {{-30, 1}, {30, 1}}};
 
 class FastSlamTest : public ::testing::Test {
@@ -29,6 +33,15 @@ class FastSlamTest : public ::testing::Test {
     auto slam = FastSlam::Create(options_, map, &status);
     EXPECT_TRUE(status.ok()) << status.message();
     return slam;
+  }
+  // FastSLAM 1.0 with one particle and almost no floors on the prior, so that the pose
+  // follows the (matched) motion; an odometry known to be poor: 5 cm of sigma per 0.25 m.
+  void SetUpScanMatching(bool enabled) {
+    options_.mutable_scan_match()->set_enabled(enabled);
+    options_.mutable_scan_match()->set_point_sigma_m(0.03);
+    options_.set_min_prior_sigma_xy_m(1e-4);
+    options_.set_min_prior_sigma_theta_deg(1e-3);
+    options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
   }
   FastSlamOptions options_;
 };
@@ -54,17 +67,10 @@ TEST_F(FastSlamTest, SubstepsMakeTheMotionCovarianceIndependentOfTheSplit) {
 TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
   // The odometry says 0.5 m/s where the robot drives 0.4 m/s. FastSLAM 1.0 draws from the
   // motion alone, so only scan matching of the raw beams can take the bias out.
-  const std::vector<Wall> room = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}}, {{6, 4}, {-4, 4}},
-                                  {{-4, 4}, {-4, -3}}, {{1, 1}, {2, 1}},  {{2, 1}, {2, 2}}};
   auto final_error = [&](bool scan_match, bool give_scans, uint64_t* matches,
                          double keyframe_distance = 0.0) {
-    options_.mutable_scan_match()->set_enabled(scan_match);
+    SetUpScanMatching(scan_match);
     options_.mutable_scan_match()->set_keyframe_distance_m(keyframe_distance);
-    options_.mutable_scan_match()->set_point_sigma_m(0.03);
-    options_.set_min_prior_sigma_xy_m(1e-4);
-    options_.set_min_prior_sigma_theta_deg(1e-3);
-    // An odometry known to be poor: 5 cm of sigma per 0.25 m step.
-    options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
     auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
     Pose2D truth(-2.0, -1.0, 0.1);
     slam->Initialize(Time::FromSeconds(0), truth);
@@ -74,8 +80,9 @@ TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
         slam->Predict(t, Eigen::Vector2d(0.5, 0.05));
         truth = truth * Pose2D(0.2 * std::cos(0.0125), 0.2 * std::sin(0.0125), 0.025);
       }
-      const LaserScan scan = ScanWalls(room, truth, t);
-      const UpdateResult result = slam->Update(SeeWalls(room, truth, t), give_scans ? &scan : nullptr);
+      const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
+      const UpdateResult result =
+          slam->Update(SeeWalls(kRoomWithCorner, truth, t), give_scans ? &scan : nullptr);
       EXPECT_TRUE(result.fused);
       EXPECT_EQ(result.scan_matched, scan_match && give_scans && k > 0) << k;
     }
@@ -100,13 +107,7 @@ TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
 TEST_F(FastSlamTest, ScanMatchingAlsoCorrectsTheRowsOfTheScansBetweenUpdates) {
   // Scans every 0.1 s, 4 cm apart, where the odometry says 5 cm: one in four is fused (at
   // 0.2 m of odometry), the others only get a trajectory row, from the odometry.
-  const std::vector<Wall> room = {{{-4, -3}, {6, -3}}, {{6, -3}, {6, 4}}, {{6, 4}, {-4, 4}},
-                                  {{-4, 4}, {-4, -3}}, {{1, 1}, {2, 1}},  {{2, 1}, {2, 2}}};
-  options_.mutable_scan_match()->set_enabled(true);
-  options_.mutable_scan_match()->set_point_sigma_m(0.03);
-  options_.set_min_prior_sigma_xy_m(1e-4);
-  options_.set_min_prior_sigma_theta_deg(1e-3);
-  options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
+  SetUpScanMatching(true);
   auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
   Pose2D truth(-2.0, -1.0, 0.1);
   slam->Initialize(Time::FromSeconds(0), truth);
@@ -118,14 +119,15 @@ TEST_F(FastSlamTest, ScanMatchingAlsoCorrectsTheRowsOfTheScansBetweenUpdates) {
       truth = truth * Pose2D(0.04, 0.0, 0.0);
     }
     truths.push_back(truth);
-    const LaserScan scan = ScanWalls(room, truth, t);
-    EXPECT_EQ(slam->Update(SeeWalls(room, truth, t), &scan).fused, k % 4 == 0) << k;
+    const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
+    EXPECT_EQ(slam->Update(SeeWalls(kRoomWithCorner, truth, t), &scan).fused, k % 4 == 0) << k;
   }
   const std::vector<PathPose> path = slam->BestPath();
   ASSERT_EQ(path.size(), truths.size());
   double worst = 0.0;
   for (size_t k = 0; k < path.size(); ++k) {
-    worst = std::max(worst, (path[k].map_from_robot.translation() - truths[k].translation()).norm());
+    const Eigen::Vector2d error = path[k].map_from_robot.translation() - truths[k].translation();
+    worst = std::max(worst, error.norm());
   }
   // Uncorrected, the row before each fused scan would be 3 x 1 cm ahead.
   EXPECT_LT(worst, 0.02);
