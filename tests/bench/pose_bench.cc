@@ -12,7 +12,7 @@
 #include "common/pose/araujo_pose.h"
 #include "common/pose/pose_from_lines.h"
 #include "common/pose/scan_matcher.h"
-#include "tests/support/wall_world.h"
+#include "tests/support/wall_scan.h"
 
 namespace mrslam {
 namespace {

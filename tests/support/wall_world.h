@@ -50,39 +50,6 @@ inline LineScan SeeWalls(const std::vector<Wall>& walls, const Pose2D& map_from_
   return scan;
 }
 
-// The raw scan the laser at `map_from_robot` (laser frame = robot frame) takes of the
-// walls: `beams` beams over `fov` rad centred ahead, the nearest wall along each, NaN where
-// none is within `max_range`.
-inline LaserScan ScanWalls(const std::vector<Wall>& walls, const Pose2D& map_from_robot,
-                           Time stamp, int beams = 181, double fov = M_PI,
-                           double max_range = 20.0) {
-  LaserScan scan;
-  scan.stamp = stamp;
-  scan.angle_min = -fov / 2.0;
-  scan.angle_increment = fov / (beams - 1);
-  scan.range_min = 0.05;
-  scan.range_max = max_range;
-  const Eigen::Vector2d origin = map_from_robot.translation();
-  for (int i = 0; i < beams; ++i) {
-    const double angle = map_from_robot.theta + scan.angle_min + i * scan.angle_increment;
-    const Eigen::Vector2d d(std::cos(angle), std::sin(angle));
-    double nearest = std::numeric_limits<double>::quiet_NaN();
-    for (const Wall& w : walls) {
-      // origin + t d = a + u (b - a), t > 0, u in [0, 1].
-      const Eigen::Vector2d e = w.b - w.a;
-      const double den = d.x() * (-e.y()) - d.y() * (-e.x());
-      if (std::abs(den) < 1e-12) continue;
-      const Eigen::Vector2d r = w.a - origin;
-      const double t = (r.x() * (-e.y()) - r.y() * (-e.x())) / den;
-      const double u = (d.x() * r.y() - d.y() * r.x()) / den;
-      if (t <= 0.0 || t > max_range || u < 0.0 || u > 1.0) continue;
-      if (std::isnan(nearest) || t < nearest) nearest = t;
-    }
-    scan.ranges.push_back(static_cast<float>(nearest));
-  }
-  return scan;
-}
-
 // The walls as a known map, ids 1, 2, ...
 inline LineMap MapOf(const std::vector<Wall>& walls) {
   LineMap map;

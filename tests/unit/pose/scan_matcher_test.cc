@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "common/geometry/angle.h"
-#include "tests/support/wall_world.h"
+#include "tests/support/wall_scan.h"
 
 namespace mrslam {
 namespace {

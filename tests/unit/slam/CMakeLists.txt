@@ -1,6 +1,8 @@
 # Tests of common/slam.
-foreach(test line_landmark data_association resampling landmark_store path_tree fastslam)
+foreach(test line_landmark data_association resampling landmark_store path_tree)
   mrslam_add_test(${test}_test SOURCES ${test}_test.cc DEPS mrslam::slam)
 endforeach()
+# The scan-matching tests ray cast their scans with the simulator (tests/support/wall_scan.h).
+mrslam_add_test(fastslam_test SOURCES fastslam_test.cc DEPS mrslam::slam mrslam::sim)
 mrslam_add_test(fastslam_log_test SOURCES fastslam_log_test.cc
   DEPS mrslam::slam mrslam::eval mrslam::carmen mrslam::lines mrslam::motion TIMEOUT 300)

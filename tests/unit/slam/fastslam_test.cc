@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "common/config/options_loader.h"
-#include "tests/support/wall_world.h"
+#include "tests/support/wall_scan.h"
 
 namespace mrslam::slam {
 namespace {

@@ -1,0 +1,45 @@
+#ifndef MRSLAM_TESTS_SUPPORT_WALL_SCAN_H_
+#define MRSLAM_TESTS_SUPPORT_WALL_SCAN_H_
+
+// The raw laser scan of a wall world (wall_world.h), ray cast by the simulator's
+// LineWorld. Tests that use it link mrslam::sim.
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "common/geometry/pose2d.h"
+#include "common/sensor/sensor_data.h"
+#include "common/sim/line_world.h"
+#include "tests/support/wall_world.h"
+
+namespace mrslam::testing {
+
+// The scan the laser at `map_from_robot` (laser frame = robot frame) takes of the walls:
+// `beams` beams over `fov` rad centred ahead, the nearest wall along each, NaN where none
+// is within `max_range`.
+inline LaserScan ScanWalls(const std::vector<Wall>& walls, const Pose2D& map_from_robot,
+                           Time stamp, int beams = 181, double fov = M_PI,
+                           double max_range = 20.0) {
+  std::vector<sim::WorldSegment> segments;
+  for (const Wall& w : walls) segments.push_back({w.a, w.b, sim::SegmentKind::kWall});
+  const sim::LineWorld world(std::move(segments));
+  LaserScan scan;
+  scan.stamp = stamp;
+  scan.angle_min = -fov / 2.0;
+  scan.angle_increment = fov / (beams - 1);
+  scan.range_min = 0.05;
+  scan.range_max = max_range;
+  for (int i = 0; i < beams; ++i) {
+    const double angle = map_from_robot.theta + scan.angle_min + i * scan.angle_increment;
+    const std::optional<sim::RayHit> hit = world.CastRay(
+        map_from_robot.translation(), Eigen::Vector2d(std::cos(angle), std::sin(angle)), max_range);
+    scan.ranges.push_back(hit ? static_cast<float>(hit->range)
+                              : std::numeric_limits<float>::quiet_NaN());
+  }
+  return scan;
+}
+
+}  // namespace mrslam::testing
+
+#endif  // MRSLAM_TESTS_SUPPORT_WALL_SCAN_H_
