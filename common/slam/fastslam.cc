@@ -373,17 +373,11 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
     result.landmarks = BestLandmarkCount();
     return result;
   }
-  const bool first = first_update_;
   first_update_ = false;
   result.fused = true;
   ++updates_;
-  if (options_.scan_match().enabled()) {
-    if (first) {
-      reference_scan_.reset();
-      keyframe_from_last_ = Pose2D();
-    }
-    result.scan_matched = ScanMatchMotion(scan);
-  }
+  // Initialize left no reference scan, so the first fused scan only becomes one.
+  if (options_.scan_match().enabled()) result.scan_matched = ScanMatchMotion(scan);
   last_fused_time_ = time_;
 
   // Per-line likelihood floor: the density at the floor's Mahalanobis distance for an
