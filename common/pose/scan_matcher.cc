@@ -182,10 +182,8 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
     // = B (I + F B)^-1, fused with the full prior in information form: a direction the
     // beams leave open keeps the prior, and no singular matrix is inverted.
     const Eigen::Matrix3d beams_info = hessian - prior_info;
-    const double sxy = options.min_sigma_xy_m(), sth = DegToRad(options.min_sigma_theta_deg());
-    const Eigen::Matrix3d floor = Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
-    const Eigen::Matrix3d floored_info =
-        beams_info * (Eigen::Matrix3d::Identity() + floor * beams_info).inverse();
+    const Eigen::Matrix3d floored_info = FloorInformation(
+        beams_info, options.min_sigma_xy_m(), DegToRad(options.min_sigma_theta_deg()));
     const Eigen::Vector3d innovation(x.x() - prior_mean.x, x.y() - prior_mean.y,
                                      AngleDifference(x.z(), prior_mean.theta));
     hessian = prior_info_full + floored_info;
@@ -197,6 +195,14 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   match.covariance = 0.5 * (covariance + covariance.transpose());
   if (!match.covariance.allFinite()) return std::nullopt;
   return match;
+}
+
+Eigen::Matrix3d FloorInformation(const Eigen::Matrix3d& info, double sigma_xy,
+                                 double sigma_theta) {
+  const Eigen::Matrix3d floor =
+      Eigen::Vector3d(sigma_xy * sigma_xy, sigma_xy * sigma_xy, sigma_theta * sigma_theta)
+          .asDiagonal();
+  return info * (Eigen::Matrix3d::Identity() + floor * info).inverse();
 }
 
 }  // namespace mrslam

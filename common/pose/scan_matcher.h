@@ -54,6 +54,12 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
                                     const Eigen::Matrix3d& prior_covariance,
                                     const ScanMatchOptions& options);
 
+// The information `info` of a pose (x, y, theta) measurement, possibly singular (a
+// corridor), with floors sigma_xy and sigma_theta added to its covariance:
+// (info^-1 + F)^-1 = info (I + F info)^-1, without inverting `info`.
+Eigen::Matrix3d FloorInformation(const Eigen::Matrix3d& info, double sigma_xy,
+                                 double sigma_theta);
+
 }  // namespace mrslam
 
 #endif  // MRSLAM_COMMON_POSE_SCAN_MATCHER_H_

@@ -6,8 +6,9 @@ mrslam_add_library(slam
     path_tree.h path_tree.cc
     resampling.h resampling.cc
     data_association.h data_association.cc
+    beam_map_matcher.h beam_map_matcher.cc
     fastslam.h fastslam.cc
-  PROTOS fastslam_options.proto
+  PROTOS fastslam_options.proto map_match_options.proto
   DEPS mrslam::geometry mrslam::time mrslam::sensor mrslam::map mrslam::status mrslam::config
     mrslam::motion mrslam::pose Eigen3::Eigen
   PRIVATE_DEPS mrslam::check)

@@ -8,19 +8,31 @@
 
 namespace mrslam::slam {
 
+namespace {
+
+// The squared Mahalanobis distance of nu under S, infinite when S is not positive
+// definite; `det` gets S's determinant.
+double Mahalanobis2(const Eigen::Vector2d& nu, const Eigen::Matrix2d& s, double* det) {
+  *det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+  if (!(*det > 0.0)) return std::numeric_limits<double>::infinity();
+  // S^-1 = [[s11, -s01], [-s10, s00]] / det.
+  return (s(1, 1) * nu.x() * nu.x() - (s(0, 1) + s(1, 0)) * nu.x() * nu.y() +
+          s(0, 0) * nu.y() * nu.y()) / *det;
+}
+
+double LogLikelihood(double mahalanobis2, double det) {
+  if (!(det > 0.0)) return -std::numeric_limits<double>::infinity();
+  return -0.5 * mahalanobis2 - std::log(2.0 * kPi) - 0.5 * std::log(det);
+}
+
+}  // namespace
+
 double GaussianLogLikelihood2(const Eigen::Vector2d& nu, const Eigen::Matrix2d& s,
                               double* mahalanobis2) {
-  const double det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
-  if (!(det > 0.0)) {
-    if (mahalanobis2) *mahalanobis2 = std::numeric_limits<double>::infinity();
-    return -std::numeric_limits<double>::infinity();
-  }
-  // S^-1 = [[s11, -s01], [-s10, s00]] / det.
-  const double d2 =
-      (s(1, 1) * nu.x() * nu.x() - (s(0, 1) + s(1, 0)) * nu.x() * nu.y() +
-       s(0, 0) * nu.y() * nu.y()) / det;
+  double det;
+  const double d2 = Mahalanobis2(nu, s, &det);
   if (mahalanobis2) *mahalanobis2 = d2;
-  return -0.5 * d2 - std::log(2.0 * kPi) - 0.5 * std::log(det);
+  return LogLikelihood(d2, det);
 }
 
 void AssociateLines(const std::vector<LineMeasurement>& measurements,
@@ -38,18 +50,25 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
     Eigen::Matrix2d hph;  // H_m P H_m^T + H_x Sigma H_x^T
     Eigen::Matrix2d hm_p_hm;
     Eigen::Matrix<double, 2, 3> hx;
+    double cos_theta, sin_theta;  // of the landmark's line
+    double first_t, last_t;       // its extent along the line (AlongLine)
   };
   std::vector<Predicted> predicted(candidates.size());
   const bool has_pose_term = !pose_covariance.isZero(0.0);
   for (size_t j = 0; j < candidates.size(); ++j) {
     const LineLandmark& landmark = store.at(candidates[j]);
     Predicted& p = predicted[j];
-    p.line = PredictMeasurement(landmark.line, map_from_robot);
-    const Eigen::Matrix2d hm = LandmarkJacobian(landmark.line, map_from_robot);
+    const PredictedLine model = PredictWithJacobians(landmark.line, map_from_robot);
+    p.line = model.line;
+    const Eigen::Matrix2d& hm = model.landmark_jacobian;
     p.hm_p_hm = hm * landmark.covariance * hm.transpose();
-    p.hx = PoseJacobian(landmark.line);
+    p.hx = model.pose_jacobian;
     p.hph = p.hm_p_hm;
     if (has_pose_term) p.hph += p.hx * pose_covariance * p.hx.transpose();
+    p.cos_theta = model.cos_theta;
+    p.sin_theta = model.sin_theta;
+    p.first_t = -p.sin_theta * landmark.first_point.x() + p.cos_theta * landmark.first_point.y();
+    p.last_t = -p.sin_theta * landmark.last_point.x() + p.cos_theta * landmark.last_point.y();
   }
   // Map-frame end points of the measured segments (for the overlap test).
   std::vector<Eigen::Vector2d> first(n), last(n);
@@ -66,18 +85,21 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
   for (size_t i = 0; i < n; ++i) {
     const LineMeasurement& z = measurements[i];
     for (size_t j = 0; j < candidates.size(); ++j) {
-      const Eigen::Vector2d nu = MeasurementResidual(z, predicted[j].line);
-      const Eigen::Matrix2d s = predicted[j].hph + z.covariance;
-      double d2;
-      const double log_l = GaussianLogLikelihood2(nu, s, &d2);
+      const Predicted& p = predicted[j];
+      const Eigen::Vector2d nu = MeasurementResidual(z, p.line);
+      const Eigen::Matrix2d s = p.hph + z.covariance;
+      double det;
+      const double d2 = Mahalanobis2(nu, s, &det);
       double& nearest = (*result)[i].nearest_mahalanobis2;
       if (d2 >= options.gate_chi2 && d2 >= nearest) continue;  // cannot matter: skip overlap
-      if (!SegmentsOverlap(store.at(candidates[j]), first[i], last[i], options.overlap_margin)) {
-        continue;
-      }
+      // SegmentsOverlap, with the landmark's sine and cosine computed once.
+      const double a1 = -p.sin_theta * first[i].x() + p.cos_theta * first[i].y();
+      const double a2 = -p.sin_theta * last[i].x() + p.cos_theta * last[i].y();
+      if (!IntervalsOverlap(a1, a2, p.first_t, p.last_t, options.overlap_margin)) continue;
       nearest = std::min(nearest, d2);
       if (d2 < options.gate_chi2) {
-        pairs.push_back({log_l, static_cast<uint32_t>(i), static_cast<uint32_t>(j)});
+        pairs.push_back({LogLikelihood(d2, det), static_cast<uint32_t>(i),
+                         static_cast<uint32_t>(j)});
       }
     }
   }

@@ -107,6 +107,7 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
   best_ = 0;
   updates_ = resamples_ = 0;
   scan_matches_ = scan_match_refusals_ = 0;
+  map_matches_ = map_match_refusals_ = 0;
   reference_scan_.reset();
   keyframe_from_last_ = Pose2D();
   last_fused_time_ = stamp;
@@ -188,19 +189,29 @@ void FastSlam::AddPriorFloors(Eigen::Matrix3d* cov) const {
   (*cov)(2, 2) += sth * sth;
 }
 
-double FastSlam::VisibleLength(const LineLandmark& landmark, const Pose2D& map_from_laser,
-                               const LaserScan* scan) const {
+bool FastSlam::InView(const LineLandmark& landmark, const Pose2D& map_from_laser,
+                      const LaserScan* scan) const {
   constexpr int kSamples = 12;
   // Walls seen this close to edge-on give no line.
-  const double kMinIncidenceCos = std::cos(DegToRad(75.0));
+  static const double kMinIncidenceCos = std::cos(DegToRad(75.0));
+  // laser_from_map * p of every sample with one sine and cosine (Pose2D's operator* takes
+  // them per point), in the same arithmetic.
   const Pose2D laser_from_map = map_from_laser.inverse();
+  const double c = std::cos(laser_from_map.theta), s = std::sin(laser_from_map.theta);
   const double length = (landmark.last_point - landmark.first_point).norm();
+  // The visible length is length * visible / kSamples; the loop stops as soon as it is
+  // long enough, and does not start when all samples would not do.
+  const double min_length = options_.min_visible_length_m();
+  if (length * kSamples / kSamples < min_length) return false;
   const Eigen::Vector2d normal = landmark.line.normal();
   int visible = 0;
   for (int k = 0; k < kSamples; ++k) {
+    // Stop when even the samples left would not make it long enough.
+    if (length * (visible + kSamples - k) / kSamples < min_length) return false;
     const Eigen::Vector2d p = landmark.first_point + (landmark.last_point - landmark.first_point) *
                                                          ((k + 0.5) / kSamples);
-    const Eigen::Vector2d q = laser_from_map * p;
+    const Eigen::Vector2d q(laser_from_map.x + c * p.x() - s * p.y(),
+                            laser_from_map.y + s * p.x() + c * p.y());
     const double r = q.norm();
     if (r > options_.view_range_m() || r < 1e-3) continue;
     if (std::abs(normal.dot(p - map_from_laser.translation())) / r < kMinIncidenceCos) continue;
@@ -215,8 +226,9 @@ double FastSlam::VisibleLength(const LineLandmark& landmark, const Pose2D& map_f
       continue;
     }
     ++visible;
+    if (length * visible / kSamples >= min_length) return true;
   }
-  return length * visible / kSamples;
+  return false;
 }
 
 FastSlam::ParticleOutcome FastSlam::UpdateParticle(
@@ -226,15 +238,42 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
   ParticleOutcome outcome;
   const bool is_fastslam2 = options_.filter() == FastSlamOptions::FASTSLAM2 ||
                             (options_.filter() == FastSlamOptions::MCL && options_.mcl_line_proposal());
-  const Pose2D prior = particle->pose * delta_;
-  const Eigen::Matrix3d prior_cov = PriorCovariance(particle->pose);
+  Pose2D prior = particle->pose * delta_;
+  Eigen::Matrix3d prior_cov = PriorCovariance(particle->pose);
   const LandmarkStore& map = *particle->map;
   map.Query(prior.translation(), prior.translation(), query_radius, &candidates_);
 
   Pose2D pose;
   double log_weight = 0.0;
+  const MapMatchOptions& map_match = options_.map_match();
+  bool map_matched = false;
+  if (is_fastslam2 && map_match.enabled() && current_points_) {
+    walls_.clear();
+    for (uint32_t slot : candidates_) {
+      const LineLandmark& landmark = map.at(slot);
+      if (landmark.alive && landmark.hits >= static_cast<uint32_t>(map_match.min_landmark_hits())) {
+        walls_.push_back(MakeMapSegment(landmark));
+      }
+    }
+    const std::optional<BeamMapMatch> match =
+        MatchBeamsToMap(*current_points_, walls_, prior, prior_cov, map_match);
+    if (match && (map_match.max_prior_mahalanobis2() <= 0.0 ||
+                  match->prior_mahalanobis2 <= map_match.max_prior_mahalanobis2())) {
+      // The beams' part of the importance weight: the motion prior's likelihood of the
+      // pose the map pulls the particle to.
+      log_weight -= 0.5 * map_match.weight_gain() * match->prior_mahalanobis2;
+      prior = match->map_from_robot;
+      prior_cov = match->covariance;
+      AddPriorFloors(&prior_cov);
+      map_matched = true;
+      ++map_matches_;
+    } else {
+      ++map_match_refusals_;
+    }
+  }
   if (is_fastslam2) {
-    // Associate against the motion prior (innovations widened by H_x Sigma H_x^T).
+    // Associate against the motion prior, or the beams-to-map match when there is one
+    // (innovations widened by H_x Sigma H_x^T).
     AssociateLines(measurements, prior, prior_cov, map, candidates_, association_,
                    &associations_);
     // Proposal (PAPER.md 4, FastSLAM 2.0 with section 2's PoseEst): the line model is
@@ -267,6 +306,11 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
     const Eigen::Vector3d shift = proposal_cov * b;
     Pose2D proposal_mean = AddToPose(prior, shift);
     Eigen::Matrix3d sample_cov = proposal_cov;
+    if (map_matched && !map_match.fuse_lines()) {
+      // The beams already carry the walls the lines come from: the lines only weigh.
+      proposal_mean = prior;
+      sample_cov = prior_cov;
+    }
     if (options_.proposal() == FastSlamOptions::POSE_FROM_LINES && matched > 0) {
       pairs_.clear();
       for (size_t i = 0; i < measurements.size(); ++i) {
@@ -337,7 +381,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       for (const LineAssociation& a : associations_) was_matched |= a.slot == slot;
       if (was_matched) continue;
       const LineLandmark& landmark = own_map.at(slot);
-      if (VisibleLength(landmark, map_from_laser, scan) < options_.min_visible_length_m()) continue;
+      if (!InView(landmark, map_from_laser, scan)) continue;
       LineLandmark* mutable_landmark = own_map.Mutable(slot);
       ++mutable_landmark->misses;
       mutable_landmark->existence_log_odds -= options_.miss_log_odds();
@@ -377,7 +421,11 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   result.fused = true;
   ++updates_;
   // Initialize left no reference scan, so the first fused scan only becomes one.
-  if (options_.scan_match().enabled()) result.scan_matched = ScanMatchMotion(scan);
+  current_points_.reset();
+  if (scan && (options_.scan_match().enabled() || options_.map_match().enabled())) {
+    current_points_ = MakeScanPoints(*scan, options_.scan_match());
+  }
+  if (options_.scan_match().enabled()) result.scan_matched = ScanMatchMotion(current_points_);
   last_fused_time_ = time_;
 
   // Per-line likelihood floor: the density at the floor's Mahalanobis distance for an
@@ -430,10 +478,8 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   return result;
 }
 
-bool FastSlam::ScanMatchMotion(const LaserScan* scan) {
+bool FastSlam::ScanMatchMotion(std::optional<ScanPoints> points) {
   const ScanMatchOptions& options = options_.scan_match();
-  std::optional<ScanPoints> points;
-  if (scan) points = MakeScanPoints(*scan, options);
   bool matched = false;
   if (points && reference_scan_) {
     // The prior of the match is the motion with the floors PriorCovariance adds, so that

@@ -41,6 +41,7 @@
 #include "common/pose/scan_matcher.h"
 #include "common/sensor/pose_estimate.h"
 #include "common/sensor/sensor_data.h"
+#include "common/slam/beam_map_matcher.h"
 #include "common/slam/data_association.h"
 #include "common/slam/fastslam_options.pb.h"
 #include "common/slam/landmark_store.h"
@@ -115,6 +116,10 @@ class FastSlam {
   // and refused (too few correspondences).
   uint64_t scan_matches() const { return scan_matches_; }
   uint64_t scan_match_refusals() const { return scan_match_refusals_; }
+  // Particle updates whose prior the beams-to-map match refined (map_match options), and
+  // those where it was tried and refused, summed over particles.
+  uint64_t map_matches() const { return map_matches_; }
+  uint64_t map_match_refusals() const { return map_match_refusals_; }
 
  private:
   struct Particle {
@@ -140,16 +145,17 @@ class FastSlam {
                                  const std::vector<double>& log_floors, const LineScan& lines,
                                  const LaserScan* scan, double query_radius,
                                  const SharedOffsets& offsets, Particle* particle);
-  // Visible length of a landmark's segment from the laser at `map_from_laser`, m.
-  double VisibleLength(const LineLandmark& landmark, const Pose2D& map_from_laser,
-                       const LaserScan* scan) const;
+  // Whether at least min_visible_length_m of a landmark's segment is in view of the laser at
+  // `map_from_laser` (within range, not edge-on, not occluded in `scan`).
+  bool InView(const LineLandmark& landmark, const Pose2D& map_from_laser,
+              const LaserScan* scan) const;
   Eigen::Matrix3d PriorCovariance(const Pose2D& pose_at_update) const;
   // Adds the floors of the motion prior (min_prior_sigma_*) to a covariance of (x, y, theta).
   void AddPriorFloors(Eigen::Matrix3d* cov) const;
   void Resample(const std::vector<double>& weights);
   // Refines delta_ and delta_covariance_ by matching `scan` against the keyframe's beams,
   // and makes `scan` the next keyframe when the robot has moved far enough from it.
-  bool ScanMatchMotion(const LaserScan* scan);
+  bool ScanMatchMotion(std::optional<ScanPoints> points);
 
   FastSlamOptions options_;
   DiffDriveModel motion_;
@@ -173,13 +179,17 @@ class FastSlam {
   uint64_t resamples_ = 0;
   uint64_t scan_matches_ = 0;
   uint64_t scan_match_refusals_ = 0;
+  uint64_t map_matches_ = 0;
+  uint64_t map_match_refusals_ = 0;
   std::optional<ScanPoints> reference_scan_;  // beams of the keyframe (scan_match options)
   Pose2D keyframe_from_last_;                 // the last fused scan's pose relative to it
   Time last_fused_time_;
+  std::optional<ScanPoints> current_points_;  // beams of the scan being fused
   // Scratch reused across particles.
   std::vector<uint32_t> candidates_;
   std::vector<LineAssociation> associations_;
   std::vector<LinePair> pairs_;
+  std::vector<MapSegment> walls_;
 };
 
 }  // namespace mrslam::slam

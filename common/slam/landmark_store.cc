@@ -84,14 +84,36 @@ void LandmarkStore::Remove(uint32_t slot) {
 void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin,
                           std::vector<uint32_t>* slots) const {
   slots->clear();
-  ForEachCell(a, b, margin, [&](CellKey key) {
-    auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
-                               [](const auto& cell, CellKey k) { return cell.first < k; });
-    if (it == cells_.end() || it->first != key) return;
-    for (uint32_t slot : *it->second) {
+  const auto add_cell = [&](const Cell& cell) {
+    for (uint32_t slot : cell) {
       if (at(slot).alive) slots->push_back(slot);
     }
-  });
+  };
+  if (a == b) {
+    // A point (the filter's query, some 300 cells wide): per row of cells, the keys of a
+    // run of iy of one sign are consecutive and sorted, so one binary search per run and a
+    // walk replace a binary search per cell. The same cells as ForEachCell.
+    const int64_t reach = static_cast<int64_t>(std::ceil(margin / cell_size_));
+    const int64_t cx = static_cast<int64_t>(std::floor(a.x() / cell_size_));
+    const int64_t cy = static_cast<int64_t>(std::floor(a.y() / cell_size_));
+    const auto walk = [&](int64_t ix, int64_t iy_first, int64_t iy_last) {
+      if (iy_first > iy_last) return;
+      const CellKey first = Key(ix, iy_first), last = Key(ix, iy_last);
+      auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
+                                 [](const auto& cell, CellKey k) { return cell.first < k; });
+      for (; it != cells_.end() && it->first <= last; ++it) add_cell(*it->second);
+    };
+    for (int64_t ix = cx - reach; ix <= cx + reach; ++ix) {
+      walk(ix, cy - reach, std::min(cy + reach, int64_t{-1}));  // negative iy
+      walk(ix, std::max(cy - reach, int64_t{0}), cy + reach);
+    }
+  } else {
+    ForEachCell(a, b, margin, [&](CellKey key) {
+      auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
+                                 [](const auto& cell, CellKey k) { return cell.first < k; });
+      if (it != cells_.end() && it->first == key) add_cell(*it->second);
+    });
+  }
   // Slot order (deterministic association), each slot once.
   std::sort(slots->begin(), slots->end());
   slots->erase(std::unique(slots->begin(), slots->end()), slots->end());

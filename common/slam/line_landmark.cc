@@ -129,12 +129,27 @@ void UpdateLandmark(const LineMeasurement& z, const Pose2D& map_from_robot,
 
 bool SegmentsOverlap(const LineLandmark& landmark, const Eigen::Vector2d& a,
                      const Eigen::Vector2d& b, double margin) {
-  const double a1 = AlongLine(landmark.line, a), a2 = AlongLine(landmark.line, b);
-  const double b1 = AlongLine(landmark.line, landmark.first_point);
-  const double b2 = AlongLine(landmark.line, landmark.last_point);
+  return IntervalsOverlap(AlongLine(landmark.line, a), AlongLine(landmark.line, b),
+                          AlongLine(landmark.line, landmark.first_point),
+                          AlongLine(landmark.line, landmark.last_point), margin);
+}
+
+bool IntervalsOverlap(double a1, double a2, double b1, double b2, double margin) {
   const double lo = std::max(std::min(a1, a2), std::min(b1, b2));
   const double hi = std::min(std::max(a1, a2), std::max(b1, b2));
   return lo <= hi + margin;
+}
+
+PredictedLine PredictWithJacobians(const Line2D& map_line, const Pose2D& map_from_robot) {
+  PredictedLine out;
+  const double c = std::cos(map_line.theta), s = std::sin(map_line.theta);
+  out.cos_theta = c;
+  out.sin_theta = s;
+  out.line = Line2D{map_line.rho - map_from_robot.x * c - map_from_robot.y * s,
+                    WrapAngle(map_line.theta - map_from_robot.theta)};
+  out.landmark_jacobian << 1.0, map_from_robot.x * s - map_from_robot.y * c, 0.0, 1.0;
+  out.pose_jacobian << -c, -s, 0.0, 0.0, 0.0, -1.0;
+  return out;
 }
 
 }  // namespace mrslam::slam

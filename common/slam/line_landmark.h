@@ -88,6 +88,19 @@ Eigen::Vector2d PointOnLine(const Line2D& line, double t);
 // overlaps the landmark's extent, allowing a gap of `margin` (m).
 bool SegmentsOverlap(const LineLandmark& landmark, const Eigen::Vector2d& a,
                      const Eigen::Vector2d& b, double margin);
+// The same test on positions along the line: [a1, a2] against [b1, b2], either order.
+bool IntervalsOverlap(double a1, double a2, double b1, double b2, double margin);
+
+// PredictMeasurement, LandmarkJacobian and PoseJacobian at once, from one sine and cosine
+// of the landmark's angle (the association evaluates them for every candidate and
+// particle), with the same arithmetic. `along` is AlongLine's direction for the landmark.
+struct PredictedLine {
+  Line2D line;
+  Eigen::Matrix2d landmark_jacobian;
+  Eigen::Matrix<double, 2, 3> pose_jacobian;
+  double cos_theta = 1.0, sin_theta = 0.0;  // of the map line
+};
+PredictedLine PredictWithJacobians(const Line2D& map_line, const Pose2D& map_from_robot);
 
 }  // namespace mrslam::slam
 

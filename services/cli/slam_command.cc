@@ -277,6 +277,13 @@ int RunSlam(const SlamFlags& flags) {
                    static_cast<unsigned long long>(estimator->filter().scan_matches()),
                    static_cast<unsigned long long>(estimator->filter().scan_match_refusals()));
     }
+    if (fastslam.map_match().enabled()) {
+      std::fprintf(stderr,
+                   "mrslam slam: beams-to-map matching refined %llu particle updates, refused "
+                   "%llu\n",
+                   static_cast<unsigned long long>(estimator->filter().map_matches()),
+                   static_cast<unsigned long long>(estimator->filter().map_match_refusals()));
+    }
   }
   return 0;
 }

@@ -431,6 +431,9 @@ void EstimatorService::PublishHealth(bool force) {
                       {"scan_matches", static_cast<double>(estimator_->filter().scan_matches())},
                       {"scan_match_refusals",
                        static_cast<double>(estimator_->filter().scan_match_refusals())},
+                      {"map_matches", static_cast<double>(estimator_->filter().map_matches())},
+                      {"map_match_refusals",
+                       static_cast<double>(estimator_->filter().map_match_refusals())},
                       {"poses_published", static_cast<double>(poses_published_)}};
   }
   health_.MaybePublish(report, WallClockNow(), force);

@@ -29,7 +29,7 @@ mrslam_add_benchmark(pose_bench SOURCES pose_bench.cc DEPS mrslam::pose mrslam::
 mrslam_add_benchmark(sim_bench SOURCES sim_bench.cc
   DEPS mrslam::sim mrslam::recording mrslam::map_file)
 # slam engineer: FastSLAM update scaling.
-mrslam_add_benchmark(slam_bench SOURCES slam_bench.cc DEPS mrslam::slam)
+mrslam_add_benchmark(slam_bench SOURCES slam_bench.cc DEPS mrslam::slam mrslam::sim)
 
 # Not a Google Benchmark: a probe that deploy/latency.sh runs next to the services.
 add_executable(pipeline_latency_probe pipeline_latency_probe.cc)

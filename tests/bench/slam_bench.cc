@@ -1,13 +1,17 @@
 // Scaling of the FastSLAM update: time per fused scan against the number of particles
 // (FastSLAM 2.0 mapping a room world), and against the map size (MCL on a known map of
-// N walls: with the spatial index the cost stays flat as the map grows).
+// N walls: with the spatial index the cost stays flat as the map grows), and of one
+// particle's beams-to-map match against the number of walls near it.
 
 #include <cmath>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "common/geometry/angle.h"
+#include "common/slam/beam_map_matcher.h"
 #include "common/slam/fastslam.h"
+#include "tests/support/wall_scan.h"
 #include "tests/support/wall_world.h"
 
 namespace mrslam::slam {
@@ -94,6 +98,32 @@ void BM_MclUpdateVsMapSize(benchmark::State& state) {
 }
 BENCHMARK(BM_MclUpdateVsMapSize)->Arg(100)->Arg(1000)->Arg(10000)->Arg(40000)
     ->Unit(benchmark::kMicrosecond);
+
+// One particle's match of a 181-beam scan in the middle room of a grid of `n` walls (all
+// of them candidates, as the spatial query would give them within the laser's range).
+void BM_MatchBeamsToMap(benchmark::State& state) {
+  const std::vector<Wall> walls = RoomGrid(static_cast<int>(state.range(0)));
+  std::vector<MapSegment> segments;
+  for (const MapLandmark& m : MapOf(walls).landmarks) {
+    LineLandmark landmark;
+    landmark.line = m.line;
+    landmark.first_point = m.first_point;
+    landmark.last_point = m.last_point;
+    segments.push_back(MakeMapSegment(landmark));
+  }
+  const Pose2D truth(2.0, 2.0, 0.3);
+  const ScanPoints points =
+      MakeScanPoints(testing::ScanWalls(walls, truth, Time()), ScanMatchOptions());
+  const Pose2D prior(truth.x + 0.05, truth.y - 0.03, truth.theta + DegToRad(1.0));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+  cov(2, 2) = DegToRad(0.5) * DegToRad(0.5);
+  const MapMatchOptions options;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(MatchBeamsToMap(points, segments, prior, cov, options));
+  }
+}
+
+BENCHMARK(BM_MatchBeamsToMap)->Arg(8)->Arg(32)->Arg(64);
 
 }  // namespace
 }  // namespace mrslam::slam

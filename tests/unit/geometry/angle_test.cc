@@ -1,5 +1,7 @@
 #include "common/geometry/angle.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace mrslam {
@@ -20,6 +22,21 @@ TEST(AngleTest, WrapsIntoHalfOpenInterval) {
     EXPECT_NEAR(std::cos(w), std::cos(a), 1e-9);
     EXPECT_NEAR(std::sin(w), std::sin(a), 1e-9);
   }
+}
+
+TEST(AngleTest, TheFastPathsGiveWhatStdRemainderGives) {
+  // Within a turn of (-pi, pi] WrapAngle subtracts 2 pi instead of calling std::remainder:
+  // bit for bit the same result, so that runs do not change with it.
+  const auto reference = [](double a) {
+    a = std::remainder(a, 2.0 * kPi);
+    return a <= -kPi ? a + 2.0 * kPi : a;
+  };
+  for (double a : {kPi, -kPi, 3 * kPi, -3 * kPi, std::nextafter(kPi, 4.0),
+                   std::nextafter(-kPi, -4.0), std::nextafter(3 * kPi, 0.0)}) {
+    EXPECT_EQ(WrapAngle(a), reference(a)) << a;
+  }
+  for (double a = -12.0; a < 12.0; a += 0.0013) EXPECT_EQ(WrapAngle(a), reference(a)) << a;
+  EXPECT_TRUE(std::isnan(WrapAngle(std::nan(""))));
 }
 
 TEST(AngleTest, DifferenceIsTheShortWayRound) {

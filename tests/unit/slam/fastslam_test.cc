@@ -133,6 +133,71 @@ TEST_F(FastSlamTest, ScanMatchingAlsoCorrectsTheRowsOfTheScansBetweenUpdates) {
   EXPECT_LT(worst, 0.02);
 }
 
+TEST_F(FastSlamTest, MatchingTheBeamsToTheMapHoldsAParticleOnIt) {
+  // MCL on the known room with a 25 % speed bias in an odometry known to be poor (5 cm of
+  // sigma per 0.25 m), and no lines at all: only the raw beams matched to the map's walls
+  // can keep the particle on the map.
+  const LineMap map = MapOf(kRoomWithCorner);
+  auto final_error = [&](bool map_match, bool give_scans, uint64_t* matches) {
+    options_.set_min_prior_sigma_xy_m(1e-4);
+    options_.set_min_prior_sigma_theta_deg(1e-3);
+    options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
+    options_.mutable_map_match()->set_enabled(map_match);
+    options_.mutable_map_match()->set_min_landmark_hits(0);  // the known map's walls
+    auto slam = Make(FastSlamOptions::MCL, 1, &map);
+    Pose2D truth(-2.0, -1.0, 0.1);
+    slam->Initialize(Time::FromSeconds(0), truth);
+    for (int k = 0; k <= 10; ++k) {
+      const Time t = Time::FromSeconds(0.5 * k);
+      if (k > 0) {
+        slam->Predict(t, Eigen::Vector2d(0.5, 0.05));
+        truth = truth * Pose2D(0.2 * std::cos(0.0125), 0.2 * std::sin(0.0125), 0.025);
+      }
+      const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
+      LineScan no_lines;
+      no_lines.stamp = t;
+      EXPECT_TRUE(slam->Update(no_lines, give_scans ? &scan : nullptr).fused);
+    }
+    *matches = slam->map_matches();
+    return (slam->particle_pose(0).translation() - truth.translation()).norm();
+  };
+  uint64_t matches = 0;
+  EXPECT_GT(final_error(false, true, &matches), 0.3);
+  EXPECT_EQ(matches, 0u);
+  EXPECT_LT(final_error(true, true, &matches), 0.03);
+  EXPECT_EQ(matches, 11u);
+  EXPECT_GT(final_error(true, false, &matches), 0.3);  // no beams, nothing to match
+  EXPECT_EQ(matches, 0u);
+}
+
+TEST_F(FastSlamTest, MatchingTheBeamsWaitsForLandmarksSeenOften) {
+  // SLAM from an empty map: the walls need min_landmark_hits associations before the
+  // beams are matched against them, so the first updates are refused, the later ones not.
+  options_.mutable_map_match()->set_enabled(true);
+  options_.mutable_map_match()->set_min_landmark_hits(2);
+  auto slam = Make(FastSlamOptions::FASTSLAM2, 3);
+  Pose2D truth(-2.0, -1.0, 0.1);
+  slam->Initialize(Time::FromSeconds(0), truth);
+  std::vector<uint64_t> matches;
+  for (int k = 0; k <= 5; ++k) {
+    const Time t = Time::FromSeconds(0.5 * k);
+    if (k > 0) {
+      slam->Predict(t, Eigen::Vector2d(0.4, 0.0));
+      truth = truth * Pose2D(0.2, 0.0, 0.0);
+    }
+    const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
+    slam->Update(SeeWalls(kRoomWithCorner, truth, t), &scan);
+    matches.push_back(slam->map_matches());
+  }
+  // Update 0 (an empty map) and 1 (walls seen once) refuse, for each of three particles.
+  EXPECT_EQ(matches[1], 0u);
+  EXPECT_EQ(slam->map_match_refusals(), 6u);
+  EXPECT_EQ(matches[2], 3u);
+  EXPECT_EQ(matches[5], 12u);
+  EXPECT_LT((slam->particle_pose(slam->best_index()).translation() - truth.translation()).norm(),
+            0.05);
+}
+
 TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {
   for (FastSlamOptions::Filter filter : {FastSlamOptions::MCL}) {
     for (bool line_proposal : {false, true}) {

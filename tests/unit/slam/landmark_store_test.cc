@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
 namespace mrslam::slam {
 namespace {
 
@@ -67,6 +72,44 @@ TEST_F(LandmarkStoreTest, QueryFindsOnlyNearbyLiveLandmarks) {
   store_.Query({100.0, 0.5}, {100.0, 0.5}, 3.0, &found);
   EXPECT_TRUE(found.empty());
   EXPECT_EQ(store_.num_alive(), 39u);
+}
+
+TEST(LandmarkStorePointQueryTest, FindsEveryNearLandmarkInAllFourQuadrants) {
+  // Short walls scattered around the origin, so that cells of negative and non-negative
+  // index (keyed differently) are both queried, around points on either side of the axes.
+  LandmarkStore store(2.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coordinate(-30.0, 30.0);
+  std::vector<Eigen::Vector2d> middles;
+  for (int k = 0; k < 300; ++k) {
+    LineLandmark landmark;
+    landmark.id = k;
+    const Eigen::Vector2d a(coordinate(rng), coordinate(rng));
+    landmark.first_point = a;
+    landmark.last_point = a + Eigen::Vector2d(0.5, 0.0);
+    landmark.line = {std::abs(a.y()), a.y() >= 0 ? M_PI / 2 : -M_PI / 2};
+    store.Add(landmark);
+    middles.push_back(a + Eigen::Vector2d(0.25, 0.0));
+  }
+  const double margin = 8.0;
+  std::vector<uint32_t> slots;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d(-5.1, -7.9),
+                                   Eigen::Vector2d(6.0, -1.0), Eigen::Vector2d(-1.0, 3.3)}) {
+    store.Query(p, p, margin, &slots);
+    EXPECT_TRUE(std::is_sorted(slots.begin(), slots.end()));
+    EXPECT_EQ(std::adjacent_find(slots.begin(), slots.end()), slots.end());
+    for (uint32_t slot = 0; slot < middles.size(); ++slot) {
+      const double distance = (middles[slot] - p).norm();
+      const bool found = std::binary_search(slots.begin(), slots.end(), slot);
+      // Every landmark within the margin, and none beyond the cells' reach.
+      if (distance < margin - 0.5) {
+        EXPECT_TRUE(found) << slot << " at " << distance;
+      }
+      if (distance > margin + 2.0 * 2.0 * std::sqrt(2.0)) {
+        EXPECT_FALSE(found) << slot;
+      }
+    }
+  }
 }
 
 }  // namespace
