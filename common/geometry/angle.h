@@ -12,8 +12,11 @@ inline double WrapAngle(double a) {
   // Most angles are within a turn of (-pi, pi], and std::remainder is slow (it was a fifth
   // of a FastSLAM run). There one subtraction of 2 pi gives what std::remainder gives: it
   // is exact (Sterbenz), as std::remainder's result is.
-  if (a > kPi && a < 3.0 * kPi) a -= 2.0 * kPi;
-  else if (a <= -kPi && a > -3.0 * kPi) a += 2.0 * kPi;
+  if (a > kPi && a < 3.0 * kPi) {
+    a -= 2.0 * kPi;
+  } else if (a <= -kPi && a > -3.0 * kPi) {
+    a += 2.0 * kPi;
+  }
   if (a > -kPi && a <= kPi) return a;
   a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
   return a <= -kPi ? a + 2.0 * kPi : a;

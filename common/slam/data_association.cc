@@ -67,8 +67,8 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
     if (has_pose_term) p.hph += p.hx * pose_covariance * p.hx.transpose();
     p.cos_theta = model.cos_theta;
     p.sin_theta = model.sin_theta;
-    p.first_t = -p.sin_theta * landmark.first_point.x() + p.cos_theta * landmark.first_point.y();
-    p.last_t = -p.sin_theta * landmark.last_point.x() + p.cos_theta * landmark.last_point.y();
+    p.first_t = AlongLine(p.cos_theta, p.sin_theta, landmark.first_point);
+    p.last_t = AlongLine(p.cos_theta, p.sin_theta, landmark.last_point);
   }
   // Map-frame end points of the measured segments (for the overlap test).
   std::vector<Eigen::Vector2d> first(n), last(n);
@@ -93,8 +93,8 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
       double& nearest = (*result)[i].nearest_mahalanobis2;
       if (d2 >= options.gate_chi2 && d2 >= nearest) continue;  // cannot matter: skip overlap
       // SegmentsOverlap, with the landmark's sine and cosine computed once.
-      const double a1 = -p.sin_theta * first[i].x() + p.cos_theta * first[i].y();
-      const double a2 = -p.sin_theta * last[i].x() + p.cos_theta * last[i].y();
+      const double a1 = AlongLine(p.cos_theta, p.sin_theta, first[i]);
+      const double a2 = AlongLine(p.cos_theta, p.sin_theta, last[i]);
       if (!IntervalsOverlap(a1, a2, p.first_t, p.last_t, options.overlap_margin)) continue;
       nearest = std::min(nearest, d2);
       if (d2 < options.gate_chi2) {

@@ -228,7 +228,8 @@ bool FastSlam::InView(const LineLandmark& landmark, const Pose2D& map_from_laser
     ++visible;
     if (length * visible / kSamples >= min_length) return true;
   }
-  return false;
+  // As the whole count decides it (min_visible_length_m may be 0, or the length NaN).
+  return !(length * visible / kSamples < min_length);
 }
 
 FastSlam::ParticleOutcome FastSlam::UpdateParticle(
@@ -249,11 +250,12 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
   bool map_matched = false;
   if (is_fastslam2 && map_match.enabled() && current_points_) {
     walls_.clear();
+    // MCL's known map is trusted whatever its walls' hit counts (a map built elsewhere may
+    // not carry them).
+    const uint32_t min_hits = slam_ ? static_cast<uint32_t>(map_match.min_landmark_hits()) : 0;
     for (uint32_t slot : candidates_) {
       const LineLandmark& landmark = map.at(slot);
-      if (landmark.alive && landmark.hits >= static_cast<uint32_t>(map_match.min_landmark_hits())) {
-        walls_.push_back(MakeMapSegment(landmark));
-      }
+      if (landmark.alive && landmark.hits >= min_hits) walls_.push_back(MakeMapSegment(landmark));
     }
     const std::optional<BeamMapMatch> match =
         MatchBeamsToMap(*current_points_, walls_, prior, prior_cov, map_match);
@@ -268,6 +270,13 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       map_matched = true;
       ++map_matches_;
     } else {
+      // A particle whose map the beams do not fit must not outweigh one they fit: it pays
+      // the gate, or the 99 % quantile of chi-square with 3 degrees of freedom.
+      constexpr double kChi2Dof3Quantile99 = 11.34;
+      const double refusal = map_match.max_prior_mahalanobis2() > 0.0
+                                 ? map_match.max_prior_mahalanobis2()
+                                 : kChi2Dof3Quantile99;
+      log_weight -= 0.5 * map_match.weight_gain() * refusal;
       ++map_match_refusals_;
     }
   }
@@ -311,7 +320,8 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       proposal_mean = prior;
       sample_cov = prior_cov;
     }
-    if (options_.proposal() == FastSlamOptions::POSE_FROM_LINES && matched > 0) {
+    if (options_.proposal() == FastSlamOptions::POSE_FROM_LINES && matched > 0 &&
+        !(map_matched && !map_match.fuse_lines())) {
       pairs_.clear();
       for (size_t i = 0; i < measurements.size(); ++i) {
         if (associations_[i].slot < 0) continue;

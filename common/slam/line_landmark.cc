@@ -31,7 +31,7 @@ Eigen::Vector2d MeasurementResidual(const LineMeasurement& z, const Line2D& pred
 }
 
 double AlongLine(const Line2D& line, const Eigen::Vector2d& p) {
-  return -std::sin(line.theta) * p.x() + std::cos(line.theta) * p.y();
+  return AlongLine(std::cos(line.theta), std::sin(line.theta), p);
 }
 
 Eigen::Vector2d PointOnLine(const Line2D& line, double t) {

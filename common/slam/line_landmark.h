@@ -81,6 +81,10 @@ void UpdateLandmark(const LineMeasurement& z, const Pose2D& map_from_robot,
 
 // Position of a point along the line's direction (-sin(theta), cos(theta)).
 double AlongLine(const Line2D& line, const Eigen::Vector2d& p);
+// The same with the line angle's cosine and sine given (computed once for many points).
+inline double AlongLine(double cos_theta, double sin_theta, const Eigen::Vector2d& p) {
+  return -sin_theta * p.x() + cos_theta * p.y();
+}
 // The point of the line at position `t` along it.
 Eigen::Vector2d PointOnLine(const Line2D& line, double t);
 
@@ -93,7 +97,7 @@ bool IntervalsOverlap(double a1, double a2, double b1, double b2, double margin)
 
 // PredictMeasurement, LandmarkJacobian and PoseJacobian at once, from one sine and cosine
 // of the landmark's angle (the association evaluates them for every candidate and
-// particle), with the same arithmetic. `along` is AlongLine's direction for the landmark.
+// particle), with the same arithmetic.
 struct PredictedLine {
   Line2D line;
   Eigen::Matrix2d landmark_jacobian;

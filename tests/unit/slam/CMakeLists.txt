@@ -6,4 +6,5 @@ endforeach()
 mrslam_add_test(fastslam_test SOURCES fastslam_test.cc DEPS mrslam::slam mrslam::sim)
 mrslam_add_test(fastslam_log_test SOURCES fastslam_log_test.cc
   DEPS mrslam::slam mrslam::eval mrslam::carmen mrslam::lines mrslam::motion TIMEOUT 300)
-mrslam_add_test(beam_map_matcher_test SOURCES beam_map_matcher_test.cc DEPS mrslam::slam mrslam::sim)
+mrslam_add_test(beam_map_matcher_test SOURCES beam_map_matcher_test.cc
+  DEPS mrslam::slam mrslam::sim)

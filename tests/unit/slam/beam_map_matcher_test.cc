@@ -76,6 +76,15 @@ TEST(MatchBeamsToMapTest, TheDistanceFromThePriorGrowsWithItsDisplacement) {
   EXPECT_LT(at_truth->prior_mahalanobis2, 0.1);
   // (0.2 m)^2 over the prior's (0.1 m)^2 and the match's floor.
   EXPECT_NEAR(displaced->prior_mahalanobis2, 4.0, 0.5);
+  // A prior as tight as the match: the distance counts both uncertainties, (0.02 m)^2 over
+  // (0.01 m)^2 plus the floor's (0.01 m)^2 and the beams' own (about 5 mm)^2, not the
+  // prior's alone (which would give 4).
+  const std::optional<BeamMapMatch> tight = MatchBeamsToMap(
+      points, walls, Pose2D(truth.x + 0.02, truth.y, truth.theta), Diagonal(0.01, 0.3),
+      MapMatchOptions());
+  ASSERT_TRUE(tight.has_value());
+  EXPECT_GT(tight->prior_mahalanobis2, 1.2);
+  EXPECT_LT(tight->prior_mahalanobis2, 2.6);
 }
 
 TEST(MatchBeamsToMapTest, KeepsThePriorAlongACorridor) {

@@ -143,7 +143,8 @@ TEST_F(FastSlamTest, MatchingTheBeamsToTheMapHoldsAParticleOnIt) {
     options_.set_min_prior_sigma_theta_deg(1e-3);
     options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
     options_.mutable_map_match()->set_enabled(map_match);
-    options_.mutable_map_match()->set_min_landmark_hits(0);  // the known map's walls
+    options_.set_mcl_line_proposal(true);  // the FastSLAM 2.0 path, where the match runs
+    // The known map's walls have no hits (MapOf): MCL matches against them all the same.
     auto slam = Make(FastSlamOptions::MCL, 1, &map);
     Pose2D truth(-2.0, -1.0, 0.1);
     slam->Initialize(Time::FromSeconds(0), truth);
@@ -196,6 +197,31 @@ TEST_F(FastSlamTest, MatchingTheBeamsWaitsForLandmarksSeenOften) {
   EXPECT_EQ(matches[5], 12u);
   EXPECT_LT((slam->particle_pose(slam->best_index()).translation() - truth.translation()).norm(),
             0.05);
+}
+
+TEST_F(FastSlamTest, AZeroMinimumVisibleLengthCountsAMissForEveryUnmatchedLandmark) {
+  // The west wall lies behind the robot (facing +x) and is out of view; its line is given
+  // once, then left out. With min_visible_length_m 0 every unmatched candidate counts a
+  // miss (the visible length, 0, is not below 0); with 1 m the one behind does not.
+  auto west_misses = [&](double min_visible) {
+    options_.set_min_visible_length_m(min_visible);
+    auto slam = Make(FastSlamOptions::FASTSLAM2, 1);
+    Pose2D pose(0.0, 0.5, 0.0);
+    slam->Initialize(Time::FromSeconds(0), pose);
+    slam->Update(SeeWalls(kRoom, pose, Time::FromSeconds(0)));
+    const std::vector<Wall> without_west(kRoom.begin(), kRoom.begin() + 3);
+    slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.3, 0.0));
+    pose = pose * Pose2D(0.3, 0.0, 0.0);
+    EXPECT_TRUE(slam->Update(SeeWalls(without_west, pose, Time::FromSeconds(1))).fused);
+    for (const MapLandmark& m : slam->BestMap().landmarks) {
+      if (std::abs(m.first_point.x() + 4.0) < 0.1 && std::abs(m.last_point.x() + 4.0) < 0.1) {
+        return static_cast<int>(m.misses);
+      }
+    }
+    return -1;  // not found
+  };
+  EXPECT_EQ(west_misses(1.0), 0);
+  EXPECT_EQ(west_misses(0.0), 1);
 }
 
 TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {

@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include "common/geometry/angle.h"
+
 namespace mrslam::slam {
 namespace {
 
@@ -87,15 +89,18 @@ TEST(LandmarkStorePointQueryTest, FindsEveryNearLandmarkInAllFourQuadrants) {
     const Eigen::Vector2d a(coordinate(rng), coordinate(rng));
     landmark.first_point = a;
     landmark.last_point = a + Eigen::Vector2d(0.5, 0.0);
-    landmark.line = {std::abs(a.y()), a.y() >= 0 ? M_PI / 2 : -M_PI / 2};
+    landmark.line = {std::abs(a.y()), a.y() >= 0 ? kPi / 2 : -kPi / 2};
     store.Add(landmark);
     middles.push_back(a + Eigen::Vector2d(0.25, 0.0));
   }
   const double margin = 8.0;
-  std::vector<uint32_t> slots;
+  std::vector<uint32_t> slots, by_segment;
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d(-5.1, -7.9),
                                    Eigen::Vector2d(6.0, -1.0), Eigen::Vector2d(-1.0, 3.3)}) {
     store.Query(p, p, margin, &slots);
+    // Exactly the cells of the general path: a segment too short to leave p's cell.
+    store.Query(p, p + Eigen::Vector2d(1e-9, 0.0), margin, &by_segment);
+    EXPECT_EQ(slots, by_segment);
     EXPECT_TRUE(std::is_sorted(slots.begin(), slots.end()));
     EXPECT_EQ(std::adjacent_find(slots.begin(), slots.end()), slots.end());
     for (uint32_t slot = 0; slot < middles.size(); ++slot) {
