@@ -139,8 +139,7 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
     const Pose2D t(x.x(), x.y(), x.z());
     const Pose2D reference_from_current = reference_from_base * t;
     const double c = std::cos(t.theta), s = std::sin(t.theta);
-    const Eigen::Vector3d prior_error(x.x() - prior_mean.x, x.y() - prior_mean.y,
-                                      AngleDifference(x.z(), prior_mean.theta));
+    const Eigen::Vector3d prior_error = PoseInnovation(x, prior_mean);
     hessian = prior_info;
     Eigen::Vector3d gradient = prior_info * prior_error;
     int inliers = 0, usable = 0;
@@ -168,10 +167,9 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
     match.inliers = inliers;
     match.usable = usable;
     match.rms_m = inliers > 0 ? std::sqrt(sum_r2 / inliers) : 0.0;
-    const Eigen::Vector3d step = -hessian.ldlt().solve(gradient);
-    if (!step.allFinite()) return std::nullopt;
-    x += step;
-    if (fraction >= 1.0 && step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6) break;
+    bool converged = false;
+    if (!GaussNewtonStep(hessian, gradient, &x, &converged)) return std::nullopt;
+    if (fraction >= 1.0 && converged) break;
   }
   if (match.inliers < options.min_inliers() ||
       match.inliers < options.min_inlier_fraction() * match.usable) {
@@ -184,8 +182,7 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
     const Eigen::Matrix3d beams_info = hessian - prior_info;
     const Eigen::Matrix3d floored_info = FloorInformation(
         beams_info, options.min_sigma_xy_m(), DegToRad(options.min_sigma_theta_deg()));
-    const Eigen::Vector3d innovation(x.x() - prior_mean.x, x.y() - prior_mean.y,
-                                     AngleDifference(x.z(), prior_mean.theta));
+    const Eigen::Vector3d innovation = PoseInnovation(x, prior_mean);
     hessian = prior_info_full + floored_info;
     x = prior_mean.vector() + hessian.ldlt().solve(floored_info * innovation);
     if (!x.allFinite()) return std::nullopt;
@@ -195,6 +192,19 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   match.covariance = 0.5 * (covariance + covariance.transpose());
   if (!match.covariance.allFinite()) return std::nullopt;
   return match;
+}
+
+Eigen::Vector3d PoseInnovation(const Eigen::Vector3d& x, const Pose2D& prior) {
+  return Eigen::Vector3d(x.x() - prior.x, x.y() - prior.y, AngleDifference(x.z(), prior.theta));
+}
+
+bool GaussNewtonStep(const Eigen::Matrix3d& hessian, const Eigen::Vector3d& gradient,
+                     Eigen::Vector3d* x, bool* converged) {
+  const Eigen::Vector3d step = -hessian.ldlt().solve(gradient);
+  if (!step.allFinite()) return false;
+  *x += step;
+  *converged = step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6;
+  return true;
 }
 
 Eigen::Matrix3d FloorInformation(const Eigen::Matrix3d& info, double sigma_xy,

@@ -54,6 +54,14 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
                                     const Eigen::Matrix3d& prior_covariance,
                                     const ScanMatchOptions& options);
 
+// x - prior as (dx, dy, dtheta wrapped): the error of a pose estimate from its prior.
+Eigen::Vector3d PoseInnovation(const Eigen::Vector3d& x, const Pose2D& prior);
+
+// One Gauss-Newton step of a matcher, x -= H^-1 g. False when the step is not finite;
+// `converged` says whether it was below 10 um and 1 urad.
+bool GaussNewtonStep(const Eigen::Matrix3d& hessian, const Eigen::Vector3d& gradient,
+                     Eigen::Vector3d* x, bool* converged);
+
 // The information `info` of a pose (x, y, theta) measurement, possibly singular (a
 // corridor), with floors sigma_xy and sigma_theta added to its covariance:
 // (info^-1 + F)^-1 = info (I + F info)^-1, without inverting `info`.

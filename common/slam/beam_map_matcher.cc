@@ -52,8 +52,7 @@ std::optional<BeamMapMatch> MatchBeamsToMap(const ScanPoints& scan,
         options.max_correspondence_m() +
         (options.min_correspondence_m() - options.max_correspondence_m()) * fraction;
     const double c = std::cos(x.z()), s = std::sin(x.z());
-    const Eigen::Vector3d prior_error(x.x() - prior_mean.x, x.y() - prior_mean.y,
-                                      AngleDifference(x.z(), prior_mean.theta));
+    const Eigen::Vector3d prior_error = PoseInnovation(x, prior_mean);
     const bool search = it == 0 || it == shrink_iterations;
     hessian = prior_info;
     Eigen::Vector3d gradient = prior_info * prior_error;
@@ -100,10 +99,9 @@ std::optional<BeamMapMatch> MatchBeamsToMap(const ScanPoints& scan,
     }
     match.inliers = inliers;
     match.usable = usable;
-    const Eigen::Vector3d step = -hessian.ldlt().solve(gradient);
-    if (!step.allFinite()) return std::nullopt;
-    x += step;
-    if (fraction >= 1.0 && step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6) break;
+    bool converged = false;
+    if (!GaussNewtonStep(hessian, gradient, &x, &converged)) return std::nullopt;
+    if (fraction >= 1.0 && converged) break;
   }
   if (match.inliers < options.min_inliers() ||
       match.inliers < options.min_inlier_fraction() * match.usable) {
@@ -111,8 +109,7 @@ std::optional<BeamMapMatch> MatchBeamsToMap(const ScanPoints& scan,
   }
   match.beams_information = FloorInformation(hessian - prior_info, options.min_sigma_xy_m(),
                                              DegToRad(options.min_sigma_theta_deg()));
-  const Eigen::Vector3d innovation(x.x() - prior_mean.x, x.y() - prior_mean.y,
-                                   AngleDifference(x.z(), prior_mean.theta));
+  const Eigen::Vector3d innovation = PoseInnovation(x, prior_mean);
   const Eigen::Matrix3d posterior_info = prior_info_full + match.beams_information;
   const Eigen::Vector3d mean =
       prior_mean.vector() + posterior_info.ldlt().solve(match.beams_information * innovation);

@@ -315,13 +315,13 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
     const Eigen::Vector3d shift = proposal_cov * b;
     Pose2D proposal_mean = AddToPose(prior, shift);
     Eigen::Matrix3d sample_cov = proposal_cov;
-    if (map_matched && !map_match.fuse_lines()) {
-      // The beams already carry the walls the lines come from: the lines only weigh.
+    // The beams already carry the walls the lines come from: the lines only weigh.
+    const bool beams_only = map_matched && !map_match.fuse_lines();
+    if (beams_only) {
       proposal_mean = prior;
       sample_cov = prior_cov;
     }
-    if (options_.proposal() == FastSlamOptions::POSE_FROM_LINES && matched > 0 &&
-        !(map_matched && !map_match.fuse_lines())) {
+    if (options_.proposal() == FastSlamOptions::POSE_FROM_LINES && matched > 0 && !beams_only) {
       pairs_.clear();
       for (size_t i = 0; i < measurements.size(); ++i) {
         if (associations_[i].slot < 0) continue;
@@ -488,7 +488,7 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   return result;
 }
 
-bool FastSlam::ScanMatchMotion(std::optional<ScanPoints> points) {
+bool FastSlam::ScanMatchMotion(const std::optional<ScanPoints>& points) {
   const ScanMatchOptions& options = options_.scan_match();
   bool matched = false;
   if (points && reference_scan_) {
@@ -527,7 +527,7 @@ bool FastSlam::ScanMatchMotion(std::optional<ScanPoints> points) {
               keyframe_from_last_.translation().norm() >= options.keyframe_distance_m()) ||
              (options.keyframe_angle_deg() > 0.0 &&
               std::abs(keyframe_from_last_.theta) >= DegToRad(options.keyframe_angle_deg()))) {
-    reference_scan_ = std::move(points);
+    reference_scan_ = points;  // a copy only when the scan becomes the reference
     keyframe_from_last_ = Pose2D();
   }
   return matched;

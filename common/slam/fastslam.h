@@ -155,7 +155,7 @@ class FastSlam {
   void Resample(const std::vector<double>& weights);
   // Refines delta_ and delta_covariance_ by matching `scan` against the keyframe's beams,
   // and makes `scan` the next keyframe when the robot has moved far enough from it.
-  bool ScanMatchMotion(std::optional<ScanPoints> points);
+  bool ScanMatchMotion(const std::optional<ScanPoints>& points);
 
   FastSlamOptions options_;
   DiffDriveModel motion_;

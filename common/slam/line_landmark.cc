@@ -8,22 +8,15 @@
 namespace mrslam::slam {
 
 Line2D PredictMeasurement(const Line2D& map_line, const Pose2D& map_from_robot) {
-  const double c = std::cos(map_line.theta), s = std::sin(map_line.theta);
-  return Line2D{map_line.rho - map_from_robot.x * c - map_from_robot.y * s,
-                WrapAngle(map_line.theta - map_from_robot.theta)};
+  return PredictWithJacobians(map_line, map_from_robot).line;
 }
 
 Eigen::Matrix2d LandmarkJacobian(const Line2D& map_line, const Pose2D& map_from_robot) {
-  Eigen::Matrix2d h;
-  h << 1.0, map_from_robot.x * std::sin(map_line.theta) - map_from_robot.y * std::cos(map_line.theta),
-      0.0, 1.0;
-  return h;
+  return PredictWithJacobians(map_line, map_from_robot).landmark_jacobian;
 }
 
 Eigen::Matrix<double, 2, 3> PoseJacobian(const Line2D& map_line) {
-  Eigen::Matrix<double, 2, 3> h;
-  h << -std::cos(map_line.theta), -std::sin(map_line.theta), 0.0, 0.0, 0.0, -1.0;
-  return h;
+  return PredictWithJacobians(map_line, Pose2D()).pose_jacobian;
 }
 
 Eigen::Vector2d MeasurementResidual(const LineMeasurement& z, const Line2D& predicted) {

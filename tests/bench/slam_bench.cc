@@ -12,6 +12,7 @@
 #include "common/slam/beam_map_matcher.h"
 #include "common/slam/fastslam.h"
 #include "tests/support/wall_scan.h"
+#include "tests/support/wall_segments.h"
 #include "tests/support/wall_world.h"
 
 namespace mrslam::slam {
@@ -103,17 +104,9 @@ BENCHMARK(BM_MclUpdateVsMapSize)->Arg(100)->Arg(1000)->Arg(10000)->Arg(40000)
 // of them candidates, as the spatial query would give them within the laser's range).
 void BM_MatchBeamsToMap(benchmark::State& state) {
   const std::vector<Wall> walls = RoomGrid(static_cast<int>(state.range(0)));
-  std::vector<MapSegment> segments;
-  for (const MapLandmark& m : MapOf(walls).landmarks) {
-    LineLandmark landmark;
-    landmark.line = m.line;
-    landmark.first_point = m.first_point;
-    landmark.last_point = m.last_point;
-    segments.push_back(MakeMapSegment(landmark));
-  }
+  const std::vector<MapSegment> segments = testing::MapSegmentsOf(walls);
   const Pose2D truth(2.0, 2.0, 0.3);
-  const ScanPoints points =
-      MakeScanPoints(testing::ScanWalls(walls, truth, Time()), ScanMatchOptions());
+  const ScanPoints points = testing::ScanPointsAt(walls, truth);
   const Pose2D prior(truth.x + 0.05, truth.y - 0.03, truth.theta + DegToRad(1.0));
   Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
   cov(2, 2) = DegToRad(0.5) * DegToRad(0.5);

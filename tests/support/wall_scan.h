@@ -8,7 +8,9 @@
 #include <limits>
 #include <vector>
 
+#include "common/geometry/angle.h"
 #include "common/geometry/pose2d.h"
+#include "common/pose/scan_matcher.h"
 #include "common/sensor/sensor_data.h"
 #include "common/sim/line_world.h"
 #include "tests/support/wall_world.h"
@@ -38,6 +40,31 @@ inline LaserScan ScanWalls(const std::vector<Wall>& walls, const Pose2D& map_fro
                               : std::numeric_limits<float>::quiet_NaN());
   }
   return scan;
+}
+
+// An 8 m x 6 m room with a pillar: structure in both directions, for the scan matchers.
+inline std::vector<Wall> RoomWithPillar() {
+  return {{{-4, -3}, {4, -3}},    {{4, -3}, {4, 3}},      {{4, 3}, {-4, 3}},
+          {{-4, 3}, {-4, -3}},    {{1, 0.5}, {1.6, 0.5}}, {{1.6, 0.5}, {1.6, 1.1}},
+          {{1.6, 1.1}, {1, 1.1}}, {{1, 1.1}, {1, 0.5}}};
+}
+
+// A corridor 2 m wide, far longer than the laser's range: nothing fixes the position along it.
+inline std::vector<Wall> LongCorridor() {
+  return {{{-100, -1}, {100, -1}}, {{100, 1}, {-100, 1}}};
+}
+
+// A pose covariance with sigma_xy on x and y and sigma_theta_deg on the heading.
+inline Eigen::Matrix3d DiagonalCovariance(double sigma_xy, double sigma_theta_deg) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov(0, 0) = cov(1, 1) = sigma_xy * sigma_xy;
+  cov(2, 2) = std::pow(DegToRad(sigma_theta_deg), 2);
+  return cov;
+}
+
+// The scan matcher's points of the scan taken at `pose`, with the default options.
+inline ScanPoints ScanPointsAt(const std::vector<Wall>& walls, const Pose2D& pose) {
+  return MakeScanPoints(ScanWalls(walls, pose, Time()), ScanMatchOptions());
 }
 
 }  // namespace mrslam::testing

@@ -15,27 +15,10 @@ namespace {
 using testing::ScanWalls;
 using testing::Wall;
 
-// An 8 m x 6 m room with a pillar: structure in both directions.
-std::vector<Wall> Room() {
-  return {{{-4, -3}, {4, -3}},    {{4, -3}, {4, 3}},      {{4, 3}, {-4, 3}},
-          {{-4, 3}, {-4, -3}},    {{1, 0.5}, {1.6, 0.5}}, {{1.6, 0.5}, {1.6, 1.1}},
-          {{1.6, 1.1}, {1, 1.1}}, {{1, 1.1}, {1, 0.5}}};
-}
-
-// A corridor 2 m wide, far longer than the laser's range: nothing fixes the position along it.
-std::vector<Wall> Corridor() { return {{{-100, -1}, {100, -1}}, {{100, 1}, {-100, 1}}}; }
-
-Eigen::Matrix3d Diagonal(double sigma_xy, double sigma_theta_deg) {
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  cov(0, 0) = cov(1, 1) = sigma_xy * sigma_xy;
-  cov(2, 2) = std::pow(DegToRad(sigma_theta_deg), 2);
-  return cov;
-}
-
-ScanPoints PointsAt(const std::vector<Wall>& walls, const Pose2D& pose) {
-  ScanMatchOptions options;
-  return MakeScanPoints(ScanWalls(walls, pose, Time()), options);
-}
+constexpr auto Room = &testing::RoomWithPillar;
+constexpr auto Corridor = &testing::LongCorridor;
+constexpr auto Diagonal = &testing::DiagonalCovariance;
+constexpr auto PointsAt = &testing::ScanPointsAt;
 
 TEST(MakeScanPointsTest, DropsInvalidBeamsAndGivesWallPointsNormals) {
   LaserScan scan = ScanWalls(Room(), Pose2D(-2, 0, 0), Time());

@@ -7,46 +7,18 @@
 
 #include "common/geometry/angle.h"
 #include "tests/support/wall_scan.h"
+#include "tests/support/wall_segments.h"
 
 namespace mrslam::slam {
 namespace {
 
-using testing::MapOf;
-using testing::ScanWalls;
 using testing::Wall;
 
-// An 8 m x 6 m room with a pillar: structure in both directions.
-std::vector<Wall> Room() {
-  return {{{-4, -3}, {4, -3}},    {{4, -3}, {4, 3}},      {{4, 3}, {-4, 3}},
-          {{-4, 3}, {-4, -3}},    {{1, 0.5}, {1.6, 0.5}}, {{1.6, 0.5}, {1.6, 1.1}},
-          {{1.6, 1.1}, {1, 1.1}}, {{1, 1.1}, {1, 0.5}}};
-}
-
-// A corridor 2 m wide, far longer than the laser's range.
-std::vector<Wall> Corridor() { return {{{-100, -1}, {100, -1}}, {{100, 1}, {-100, 1}}}; }
-
-std::vector<MapSegment> SegmentsOf(const std::vector<Wall>& walls) {
-  std::vector<MapSegment> out;
-  for (const MapLandmark& m : MapOf(walls).landmarks) {
-    LineLandmark landmark;
-    landmark.line = m.line;
-    landmark.first_point = m.first_point;
-    landmark.last_point = m.last_point;
-    out.push_back(MakeMapSegment(landmark));
-  }
-  return out;
-}
-
-Eigen::Matrix3d Diagonal(double sigma_xy, double sigma_theta_deg) {
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  cov(0, 0) = cov(1, 1) = sigma_xy * sigma_xy;
-  cov(2, 2) = std::pow(DegToRad(sigma_theta_deg), 2);
-  return cov;
-}
-
-ScanPoints PointsAt(const std::vector<Wall>& walls, const Pose2D& pose) {
-  return MakeScanPoints(ScanWalls(walls, pose, Time()), ScanMatchOptions());
-}
+constexpr auto Room = &testing::RoomWithPillar;
+constexpr auto Corridor = &testing::LongCorridor;
+constexpr auto Diagonal = &testing::DiagonalCovariance;
+constexpr auto PointsAt = &testing::ScanPointsAt;
+constexpr auto SegmentsOf = &testing::MapSegmentsOf;
 
 TEST(MatchBeamsToMapTest, PullsADisplacedPriorOntoTheMap) {
   const Pose2D truth(-2.0, 0.3, 0.1);

@@ -43,6 +43,21 @@ class FastSlamTest : public ::testing::Test {
     options_.set_min_prior_sigma_theta_deg(1e-3);
     options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.01);
   }
+  // Ten steps of 0.5 s, each 0.2 m along a gentle arc, while the odometry says 0.25 m (a
+  // 25 % speed bias), starting at `truth`; update(k, truth, t) fuses step k, k = 0 being
+  // the start. Returns the final true pose.
+  template <typename Update>
+  static Pose2D DriveWithBiasedOdometry(FastSlam* slam, Pose2D truth, Update update) {
+    for (int k = 0; k <= 10; ++k) {
+      const Time t = Time::FromSeconds(0.5 * k);
+      if (k > 0) {
+        slam->Predict(t, Eigen::Vector2d(0.5, 0.05));
+        truth = truth * Pose2D(0.2 * std::cos(0.0125), 0.2 * std::sin(0.0125), 0.025);
+      }
+      update(k, truth, t);
+    }
+    return truth;
+  }
   FastSlamOptions options_;
 };
 
@@ -72,20 +87,16 @@ TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
     SetUpScanMatching(scan_match);
     options_.mutable_scan_match()->set_keyframe_distance_m(keyframe_distance);
     auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
-    Pose2D truth(-2.0, -1.0, 0.1);
-    slam->Initialize(Time::FromSeconds(0), truth);
-    for (int k = 0; k <= 10; ++k) {
-      const Time t = Time::FromSeconds(0.5 * k);
-      if (k > 0) {
-        slam->Predict(t, Eigen::Vector2d(0.5, 0.05));
-        truth = truth * Pose2D(0.2 * std::cos(0.0125), 0.2 * std::sin(0.0125), 0.025);
-      }
-      const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
-      const UpdateResult result =
-          slam->Update(SeeWalls(kRoomWithCorner, truth, t), give_scans ? &scan : nullptr);
-      EXPECT_TRUE(result.fused);
-      EXPECT_EQ(result.scan_matched, scan_match && give_scans && k > 0) << k;
-    }
+    const Pose2D start(-2.0, -1.0, 0.1);
+    slam->Initialize(Time::FromSeconds(0), start);
+    const Pose2D truth = DriveWithBiasedOdometry(
+        slam.get(), start, [&](int k, const Pose2D& pose, Time t) {
+          const LaserScan scan = ScanWalls(kRoomWithCorner, pose, t);
+          const UpdateResult result =
+              slam->Update(SeeWalls(kRoomWithCorner, pose, t), give_scans ? &scan : nullptr);
+          EXPECT_TRUE(result.fused);
+          EXPECT_EQ(result.scan_matched, scan_match && give_scans && k > 0) << k;
+        });
     *matches = slam->scan_matches();
     return (slam->particle_pose(0).translation() - truth.translation()).norm();
   };
@@ -146,19 +157,15 @@ TEST_F(FastSlamTest, MatchingTheBeamsToTheMapHoldsAParticleOnIt) {
     options_.set_mcl_line_proposal(true);  // the FastSLAM 2.0 path, where the match runs
     // The known map's walls have no hits (MapOf): MCL matches against them all the same.
     auto slam = Make(FastSlamOptions::MCL, 1, &map);
-    Pose2D truth(-2.0, -1.0, 0.1);
-    slam->Initialize(Time::FromSeconds(0), truth);
-    for (int k = 0; k <= 10; ++k) {
-      const Time t = Time::FromSeconds(0.5 * k);
-      if (k > 0) {
-        slam->Predict(t, Eigen::Vector2d(0.5, 0.05));
-        truth = truth * Pose2D(0.2 * std::cos(0.0125), 0.2 * std::sin(0.0125), 0.025);
-      }
-      const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
-      LineScan no_lines;
-      no_lines.stamp = t;
-      EXPECT_TRUE(slam->Update(no_lines, give_scans ? &scan : nullptr).fused);
-    }
+    const Pose2D start(-2.0, -1.0, 0.1);
+    slam->Initialize(Time::FromSeconds(0), start);
+    const Pose2D truth =
+        DriveWithBiasedOdometry(slam.get(), start, [&](int, const Pose2D& pose, Time t) {
+          const LaserScan scan = ScanWalls(kRoomWithCorner, pose, t);
+          LineScan no_lines;
+          no_lines.stamp = t;
+          EXPECT_TRUE(slam->Update(no_lines, give_scans ? &scan : nullptr).fused);
+        });
     *matches = slam->map_matches();
     return (slam->particle_pose(0).translation() - truth.translation()).norm();
   };
