@@ -360,7 +360,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       log_weight += a.slot < 0 ? log_floors[i] : std::max(a.log_likelihood, log_floors[i]);
     }
   }
-  particle->log_weight += log_weight;
+  outcome.log_weight = log_weight;
   for (const LineAssociation& a : associations_) outcome.matched += a.slot >= 0 ? 1 : 0;
 
   if (slam_) {
@@ -392,6 +392,10 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       if (was_matched) continue;
       const LineLandmark& landmark = own_map.at(slot);
       if (!InView(landmark, map_from_laser, scan)) continue;
+      // Negative information: a wall this particle's map puts in view that no line matched
+      // speaks against the particle's pose, in proportion to how sure the map is of it.
+      outcome.log_weight += options_.missed_landmark_log_weight() *
+                            Sigmoid(landmark.existence_log_odds);
       LineLandmark* mutable_landmark = own_map.Mutable(slot);
       ++mutable_landmark->misses;
       mutable_landmark->existence_log_odds -= options_.miss_log_odds();
@@ -456,15 +460,17 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
       pending_.empty() ? nullptr : std::make_shared<const std::vector<StampedOffset>>(pending_);
   pending_.clear();
   const int previous_best = best_;
+  outcomes_.resize(particles_.size());
   for (size_t k = 0; k < particles_.size(); ++k) {
-    const ParticleOutcome outcome =
+    outcomes_[k] =
         UpdateParticle(measurements, log_floors, lines, scan, query_radius, offsets, &particles_[k]);
-    (void)outcome;
-    if (static_cast<int>(k) == previous_best) {
-      result.matched = outcome.matched;
-      result.new_landmarks = outcome.added;
-      result.removed_landmarks = outcome.removed;
-    }
+  }
+  const ParticleOutcome& best_outcome = outcomes_[static_cast<size_t>(previous_best)];
+  result.matched = best_outcome.matched;
+  result.new_landmarks = best_outcome.added;
+  result.removed_landmarks = best_outcome.removed;
+  for (size_t k = 0; k < particles_.size(); ++k) {
+    particles_[k].log_weight += options_.weight_exponent() * outcomes_[k].log_weight;
   }
   delta_ = Pose2D();
   delta_covariance_.setZero();

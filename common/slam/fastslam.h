@@ -136,6 +136,7 @@ class FastSlam {
     int matched = 0;
     int added = 0;
     int removed = 0;
+    double log_weight = 0.0;  // this scan's, before options_.weight_exponent()
   };
 
   FastSlam(const FastSlamOptions& options, const LineMap* known_map);
@@ -190,6 +191,7 @@ class FastSlam {
   std::vector<LineAssociation> associations_;
   std::vector<LinePair> pairs_;
   std::vector<MapSegment> walls_;
+  std::vector<ParticleOutcome> outcomes_;
 };
 
 }  // namespace mrslam::slam
