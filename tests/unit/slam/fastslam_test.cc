@@ -271,7 +271,9 @@ TEST_F(FastSlamTest, SlamParticleMatchingItsMapOutweighsADisplacedOne) {
 
 TEST_F(FastSlamTest, WeightExponentScalesEachScansEvidence) {
   // The same run (same seed, same draws) with the evidence in full and tempered by 0.25:
-  // the log weight gap between the particle on the motion and a displaced one scales.
+  // the log weight gap between the particle on the motion and a displaced one scales, over
+  // two scans after the displacement (so that a tempered running total, rather than each
+  // scan's increment, would show).
   auto weight_gap = [&](double exponent) {
     options_.set_weight_exponent(exponent);
     options_.set_resample_neff_ratio(0.0);
@@ -282,7 +284,12 @@ TEST_F(FastSlamTest, WeightExponentScalesEachScansEvidence) {
     slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.5, 0.0));
     slam->SetParticlePose(1, Pose2D(0.4, 0.4, DegToRad(3)));
     slam->Update(SeeWalls(kRoom, Pose2D(0.5, 0.0, 0.0), Time::FromSeconds(1)));
-    return slam->particle_log_weight(0) - slam->particle_log_weight(1);
+    const double first_gap = slam->particle_log_weight(0) - slam->particle_log_weight(1);
+    slam->Predict(Time::FromSeconds(2), Eigen::Vector2d(0.5, 0.0));
+    slam->Update(SeeWalls(kRoom, Pose2D(1.0, 0.0, 0.0), Time::FromSeconds(2)));
+    const double gap = slam->particle_log_weight(0) - slam->particle_log_weight(1);
+    EXPECT_NE(gap, first_gap);  // the second scan weighs too
+    return gap;
   };
   const double full = weight_gap(1.0);
   EXPECT_GT(full, 3.0);
@@ -290,34 +297,41 @@ TEST_F(FastSlamTest, WeightExponentScalesEachScansEvidence) {
 }
 
 TEST_F(FastSlamTest, AWallInViewThatNoLineMatchesCountsAgainstTheParticle) {
-  // Both particles map the room facing east. Then the scan shows only the south and north
-  // walls. Particle 0 (on the motion) has the east wall 6 m ahead, in view; particle 1,
-  // 3 m further west along the same walls, has it 9 m away, beyond the view range. Only
-  // particle 0 pays the miss, times the east wall's existence probability then (its log
-  // odds after one hit; the miss is taken after the weight).
-  auto weight_gap = [&](double missed_log_weight, double* east_log_odds) {
+  // Both particles map the room facing east, from two scans (so that the walls' existence
+  // log odds are one hit above a new landmark's 0). Then the scan shows only the south and
+  // north walls. Particle 0 (on the motion) has the east wall 6 m ahead, in view; particle
+  // 1, 3 m further west along the same walls, has it 9 m away, beyond the view range. Only
+  // particle 0 pays the miss, times the east wall's existence probability before the miss,
+  // and times the weight exponent.
+  auto weight_gap = [&](double missed_log_weight, double exponent, double* east_log_odds) {
     options_.set_missed_landmark_log_weight(missed_log_weight);
+    options_.set_weight_exponent(exponent);
     options_.set_resample_neff_ratio(0.0);
     options_.set_min_update_translation_m(0.0);
     options_.set_view_range_m(8.0);
     auto slam = Make(FastSlamOptions::FASTSLAM1, 2);
     slam->Initialize(Time::FromSeconds(0), Pose2D());
     slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+    slam->Predict(Time::FromSeconds(0.5), Eigen::Vector2d(0.0, 0.0));
+    slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0.5)));
     for (uint32_t slot = 0; slot < slam->particle_map(0).num_slots(); ++slot) {
       const LineLandmark& l = slam->particle_map(0).at(slot);
       if (l.alive && std::abs(l.line.rho - 6.0) < 0.1) *east_log_odds = l.existence_log_odds;
     }
-    slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.1, 0.0));
+    slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.2, 0.0));
     slam->SetParticlePose(1, Pose2D(-3.0, 0.0, 0.0));
     const std::vector<Wall> south_and_north = {kRoom[0], kRoom[2]};
     slam->Update(SeeWalls(south_and_north, Pose2D(0.1, 0.0, 0.0), Time::FromSeconds(1)));
     return slam->particle_log_weight(0) - slam->particle_log_weight(1);
   };
   double east_log_odds = std::nan("");
-  const double without = weight_gap(0.0, &east_log_odds);
-  const double with = weight_gap(-3.0, &east_log_odds);
+  const double without = weight_gap(0.0, 1.0, &east_log_odds);
   ASSERT_TRUE(std::isfinite(east_log_odds));
-  EXPECT_NEAR(with - without, -3.0 / (1.0 + std::exp(-east_log_odds)), 1e-9);
+  EXPECT_NEAR(east_log_odds, options_.hit_log_odds(), 1e-12);  // one hit after the first
+  const double miss = -3.0 / (1.0 + std::exp(-east_log_odds));
+  EXPECT_NEAR(weight_gap(-3.0, 1.0, &east_log_odds) - without, miss, 1e-9);
+  const double tempered_without = weight_gap(0.0, 0.5, &east_log_odds);
+  EXPECT_NEAR(weight_gap(-3.0, 0.5, &east_log_odds) - tempered_without, 0.5 * miss, 1e-9);
 }
 
 TEST_F(FastSlamTest, CorridorProposalKeepsThePriorAlongTheCorridor) {
