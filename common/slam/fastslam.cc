@@ -595,6 +595,19 @@ PoseEstimate FastSlam::Estimate() const {
   return estimate;
 }
 
+double FastSlam::SecondsSincePathsMet() const {
+  std::vector<const PathNode*> leaves;
+  leaves.reserve(particles_.size());
+  for (const Particle& p : particles_) leaves.push_back(p.node.get());
+  const PathNode* met = CommonAncestor(std::move(leaves));
+  if (met == nullptr && !particles_.empty()) {
+    // Started apart (an initial spread: a root each), the paths never met: since the start.
+    met = particles_.front().node.get();
+    while (met != nullptr && met->parent()) met = met->parent().get();
+  }
+  return met ? SecondsBetween(met->stamp(), time_) : 0.0;
+}
+
 std::vector<PathPose> FastSlam::BestPath() const {
   if (particles_.empty()) return {};
   std::vector<PathPose> path = ExtractPath(particles_[best_].node, pending_);

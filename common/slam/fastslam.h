@@ -112,6 +112,11 @@ class FastSlam {
   const Eigen::Matrix3d& motion_covariance() const { return delta_covariance_; }
   uint64_t updates() const { return updates_; }
   uint64_t resamples() const { return resamples_; }
+  // Seconds from where all particles' paths meet (their common ancestor in the path tree)
+  // to now: how far back the set still holds alternatives, which is what a loop closure
+  // chooses among; paths that started apart (initial spread) count from the start. Costs
+  // particles times the depth below that point; for diagnostics.
+  double SecondsSincePathsMet() const;
   // Fused scans whose motion prior scan matching refined, and those where it was tried
   // and refused (too few correspondences).
   uint64_t scan_matches() const { return scan_matches_; }

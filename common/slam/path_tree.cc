@@ -15,6 +15,24 @@ PathNode::~PathNode() {
   }
 }
 
+const PathNode* CommonAncestor(std::vector<const PathNode*> leaves) {
+  if (leaves.empty()) return nullptr;
+  for (;;) {
+    uint32_t deepest = 0;
+    bool all_same = true;
+    for (const PathNode* node : leaves) {
+      if (node == nullptr) return nullptr;
+      deepest = std::max(deepest, node->depth());
+      all_same = all_same && node == leaves.front();
+    }
+    if (all_same) return leaves.front();
+    if (deepest == 0) return nullptr;  // distinct roots
+    for (const PathNode*& node : leaves) {
+      if (node->depth() == deepest) node = node->parent().get();
+    }
+  }
+}
+
 std::vector<PathPose> ExtractPath(const PathNodePtr& leaf,
                                   const std::vector<StampedOffset>& trailing) {
   std::vector<const PathNode*> chain;

@@ -11,6 +11,7 @@
 // updates is preintegrated once for all particles (it is the same for all of them), so
 // those poses are stored once, as a shared list of offsets from the node's parent pose.
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -32,7 +33,8 @@ class PathNode {
       : stamp_(stamp),
         map_from_robot_(map_from_robot),
         parent_(std::move(parent)),
-        offsets_before_(std::move(offsets_before)) {}
+        offsets_before_(std::move(offsets_before)),
+        depth_(parent_ ? parent_->depth_ + 1 : 0) {}
   // Iterative: a long unshared chain is released without deep recursion.
   ~PathNode();
 
@@ -44,12 +46,15 @@ class PathNode {
   const std::shared_ptr<const PathNode>& parent() const { return parent_; }
   // Poses between the parent and this node, relative to the parent's pose (may be null).
   const SharedOffsets& offsets_before() const { return offsets_before_; }
+  // Nodes above this one (the root: 0).
+  uint32_t depth() const { return depth_; }
 
  private:
   Time stamp_;
   Pose2D map_from_robot_;
   std::shared_ptr<const PathNode> parent_;
   SharedOffsets offsets_before_;
+  uint32_t depth_;
 };
 
 using PathNodePtr = std::shared_ptr<const PathNode>;
@@ -58,6 +63,12 @@ struct PathPose {
   Time stamp;
   Pose2D map_from_robot;
 };
+
+// The deepest node that every one of `leaves` descends from (a leaf counts as its own
+// descendant): where the particles' paths meet. Null when `leaves` is empty or holds a null
+// or they lie in different trees. Walks up from the deepest, so it costs the number of
+// particles times the depth below the meeting point, not the paths' lengths.
+const PathNode* CommonAncestor(std::vector<const PathNode*> leaves);
 
 // The whole path ending at `leaf`, oldest first, the in-between offsets expanded, then
 // `trailing` (poses after the leaf, relative to the leaf's pose). The root (the node

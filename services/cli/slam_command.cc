@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -205,9 +206,14 @@ int RunSlam(const SlamFlags& flags) {
     std::fprintf(stats, "# stamp fused n_eff landmarks lines matched new removed resampled\n");
   }
   uint64_t scans_done = 0, fused = 0;
+  // Where the particles' paths meet, sampled every 100 fused scans (a walk up the path tree).
+  std::vector<double> paths_met_s;
   estimator->SetUpdateCallback([&](const LineScan& lines, const slam::UpdateResult& result) {
     ++scans_done;
     if (result.fused) ++fused;
+    if (result.fused && fused % 100 == 0 && !flags.quiet) {
+      paths_met_s.push_back(estimator->filter().SecondsSincePathsMet());
+    }
     if (stats) {
       std::fprintf(stats, "%.6f %d %.2f %u %d %d %d %d %d\n", lines.stamp.seconds(),
                    result.fused ? 1 : 0, result.n_eff, result.landmarks, result.lines_used,
@@ -276,6 +282,13 @@ int RunSlam(const SlamFlags& flags) {
       std::fprintf(stderr, "mrslam slam: scan matching refined %llu fused scans' motion, refused %llu\n",
                    static_cast<unsigned long long>(estimator->filter().scan_matches()),
                    static_cast<unsigned long long>(estimator->filter().scan_match_refusals()));
+    }
+    if (!paths_met_s.empty()) {
+      std::sort(paths_met_s.begin(), paths_met_s.end());
+      std::fprintf(stderr,
+                   "mrslam slam: the particles' paths met %.1f s back (median of %zu samples, one "
+                   "per 100 fused scans; max %.1f s)\n",
+                   paths_met_s[paths_met_s.size() / 2], paths_met_s.size(), paths_met_s.back());
     }
     if (fastslam.map_match().enabled()) {
       std::fprintf(stderr,

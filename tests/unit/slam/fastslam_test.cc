@@ -334,6 +334,35 @@ TEST_F(FastSlamTest, AWallInViewThatNoLineMatchesCountsAgainstTheParticle) {
   EXPECT_NEAR(weight_gap(-3.0, 0.5, &east_log_odds) - tempered_without, 0.5 * miss, 1e-9);
 }
 
+TEST_F(FastSlamTest, PathsMeetAtTheStartUntilAResampleJoinsThem) {
+  // Without resampling every particle keeps its own branch from the start; a resample
+  // after a scan that only one particle explains well gives all of them its path, so they
+  // meet at that scan.
+  options_.set_min_update_translation_m(0.0);
+  options_.set_resample_neff_ratio(0.0);
+  auto slam = Make(FastSlamOptions::FASTSLAM1, 3);
+  slam->Initialize(Time::FromSeconds(0), Pose2D());
+  slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+  slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.5, 0.0));
+  slam->Update(SeeWalls(kRoom, Pose2D(0.5, 0.0, 0.0), Time::FromSeconds(1)));
+  EXPECT_DOUBLE_EQ(slam->SecondsSincePathsMet(), 1.0);
+
+  options_.set_resample_neff_ratio(1.0);  // resample at every update
+  auto joined = Make(FastSlamOptions::FASTSLAM1, 3);
+  joined->Initialize(Time::FromSeconds(0), Pose2D());
+  joined->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+  joined->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.5, 0.0));
+  joined->SetParticlePose(1, Pose2D(1.5, 1.0, 0.3));
+  joined->SetParticlePose(2, Pose2D(-1.5, -1.0, -0.3));
+  joined->Update(SeeWalls(kRoom, Pose2D(0.5, 0.0, 0.0), Time::FromSeconds(1)));
+  joined->Predict(Time::FromSeconds(2), Eigen::Vector2d(0.0, 0.0));
+  // All three now descend from particle 0's node at t = 1 s.
+  EXPECT_DOUBLE_EQ(joined->SecondsSincePathsMet(), 1.0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(joined->particle_pose(i).x, 0.5, 0.1) << i;
+  }
+}
+
 TEST_F(FastSlamTest, CorridorProposalKeepsThePriorAlongTheCorridor) {
   // Only two parallel walls: the lines fix y and the heading, not x. FastSLAM 2.0's
   // proposal (MCL with the line proposal, on the known corridor) must keep the motion

@@ -24,6 +24,29 @@ TEST(PathTreeTest, BranchesShareTheirPastAndExpandOffsets) {
   EXPECT_EQ(b1->parent(), b2->parent());
 }
 
+TEST(PathTreeTest, CommonAncestorIsWhereTheBranchesMeet) {
+  const auto root = std::make_shared<PathNode>(Time::FromSeconds(0), Pose2D(), nullptr);
+  const auto a = std::make_shared<PathNode>(Time::FromSeconds(1), Pose2D(), root);
+  const auto b = std::make_shared<PathNode>(Time::FromSeconds(2), Pose2D(), a);
+  const auto c1 = std::make_shared<PathNode>(Time::FromSeconds(3), Pose2D(), b);
+  const auto c2 = std::make_shared<PathNode>(Time::FromSeconds(3), Pose2D(), b);
+  const auto d1 = std::make_shared<PathNode>(Time::FromSeconds(4), Pose2D(), c1);
+  const auto e = std::make_shared<PathNode>(Time::FromSeconds(2), Pose2D(), a);
+  EXPECT_EQ(root->depth(), 0u);
+  EXPECT_EQ(d1->depth(), 4u);
+  // Branches of different depths; a leaf that is itself the ancestor; one leaf alone.
+  EXPECT_EQ(CommonAncestor({d1.get(), c2.get()}), b.get());
+  EXPECT_EQ(CommonAncestor({d1.get(), c2.get(), e.get()}), a.get());
+  EXPECT_EQ(CommonAncestor({d1.get(), b.get()}), b.get());
+  EXPECT_EQ(CommonAncestor({d1.get(), d1.get()}), d1.get());
+  EXPECT_EQ(CommonAncestor({c1.get()}), c1.get());
+  // Different trees, no leaves, a null leaf.
+  const auto other = std::make_shared<PathNode>(Time::FromSeconds(1), Pose2D(), nullptr);
+  EXPECT_EQ(CommonAncestor({d1.get(), other.get()}), nullptr);
+  EXPECT_EQ(CommonAncestor({}), nullptr);
+  EXPECT_EQ(CommonAncestor({d1.get(), nullptr}), nullptr);
+}
+
 TEST(PathTreeTest, ReleasesAVeryLongChainWithoutDeepRecursion) {
   PathNodePtr leaf = std::make_shared<PathNode>(Time(), Pose2D(), nullptr);
   for (int i = 1; i <= 1000000; ++i) {
