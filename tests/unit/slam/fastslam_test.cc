@@ -58,6 +58,16 @@ class FastSlamTest : public ::testing::Test {
     }
     return truth;
   }
+  // A filter that fuses every scan and never resamples, started at the origin, with the
+  // room mapped from there (each particle's own copy, from the same lines).
+  std::unique_ptr<FastSlam> MapTheRoom(FastSlamOptions::Filter filter, int particles) {
+    options_.set_resample_neff_ratio(0.0);
+    options_.set_min_update_translation_m(0.0);
+    auto slam = Make(filter, particles);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+    return slam;
+  }
   FastSlamOptions options_;
 };
 
@@ -276,11 +286,7 @@ TEST_F(FastSlamTest, WeightExponentScalesEachScansEvidence) {
   // scan's increment, would show).
   auto weight_gap = [&](double exponent) {
     options_.set_weight_exponent(exponent);
-    options_.set_resample_neff_ratio(0.0);
-    options_.set_min_update_translation_m(0.0);
-    auto slam = Make(FastSlamOptions::FASTSLAM1, 2);
-    slam->Initialize(Time::FromSeconds(0), Pose2D());
-    slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+    auto slam = MapTheRoom(FastSlamOptions::FASTSLAM1, 2);
     slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.5, 0.0));
     slam->SetParticlePose(1, Pose2D(0.4, 0.4, DegToRad(3)));
     slam->Update(SeeWalls(kRoom, Pose2D(0.5, 0.0, 0.0), Time::FromSeconds(1)));
@@ -306,12 +312,8 @@ TEST_F(FastSlamTest, AWallInViewThatNoLineMatchesCountsAgainstTheParticle) {
   auto weight_gap = [&](double missed_log_weight, double exponent, double* east_log_odds) {
     options_.set_missed_landmark_log_weight(missed_log_weight);
     options_.set_weight_exponent(exponent);
-    options_.set_resample_neff_ratio(0.0);
-    options_.set_min_update_translation_m(0.0);
     options_.set_view_range_m(8.0);
-    auto slam = Make(FastSlamOptions::FASTSLAM1, 2);
-    slam->Initialize(Time::FromSeconds(0), Pose2D());
-    slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+    auto slam = MapTheRoom(FastSlamOptions::FASTSLAM1, 2);
     slam->Predict(Time::FromSeconds(0.5), Eigen::Vector2d(0.0, 0.0));
     slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0.5)));
     for (uint32_t slot = 0; slot < slam->particle_map(0).num_slots(); ++slot) {
@@ -338,11 +340,7 @@ TEST_F(FastSlamTest, PathsMeetAtTheStartUntilAResampleJoinsThem) {
   // Without resampling every particle keeps its own branch from the start; a resample
   // after a scan that only one particle explains well gives all of them its path, so they
   // meet at that scan.
-  options_.set_min_update_translation_m(0.0);
-  options_.set_resample_neff_ratio(0.0);
-  auto slam = Make(FastSlamOptions::FASTSLAM1, 3);
-  slam->Initialize(Time::FromSeconds(0), Pose2D());
-  slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+  auto slam = MapTheRoom(FastSlamOptions::FASTSLAM1, 3);
   slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.5, 0.0));
   slam->Update(SeeWalls(kRoom, Pose2D(0.5, 0.0, 0.0), Time::FromSeconds(1)));
   EXPECT_DOUBLE_EQ(slam->SecondsSincePathsMet(), 1.0);
