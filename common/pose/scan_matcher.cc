@@ -115,7 +115,8 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   // unconstrained directions in place) and the match is fused with the full prior after.
   const bool floored = options.min_sigma_xy_m() > 0.0 || options.min_sigma_theta_deg() > 0.0;
   constexpr double kWeakening = 100.0;
-  const Eigen::Matrix3d prior_info = floored ? prior_info_full / kWeakening : prior_info_full;
+  const Eigen::Matrix3d weakened_prior_info = prior_info_full / kWeakening;
+  const Eigen::Matrix3d& prior_info = floored ? weakened_prior_info : prior_info_full;
   const Pose2D laser_from_robot = reference.robot_from_laser.inverse();
   const double increment = std::abs(reference.angle_increment) > 1e-6
                                ? std::abs(reference.angle_increment)
@@ -128,63 +129,83 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   const int iterations = options.iterations();
   const int shrink_iterations = std::max(1, iterations / 2);
 
-  Eigen::Vector3d x = prior_mean.vector();
-  Eigen::Matrix3d hessian = prior_info;
+  // Gauss-Newton from *x under the prior information `weight`; false when a step is not
+  // finite. Leaves the last iteration's Hessian (prior included) and inlier counts.
   ScanMatch match;
-  for (int it = 0; it < iterations; ++it) {
-    const double fraction = std::min(1.0, static_cast<double>(it) / shrink_iterations);
-    const double limit =
-        options.max_correspondence_m() +
-        (options.min_correspondence_m() - options.max_correspondence_m()) * fraction;
-    const Pose2D t(x.x(), x.y(), x.z());
-    const Pose2D reference_from_current = reference_from_base * t;
-    const double c = std::cos(t.theta), s = std::sin(t.theta);
-    const Eigen::Vector3d prior_error = PoseInnovation(x, prior_mean);
-    hessian = prior_info;
-    Eigen::Vector3d gradient = prior_info * prior_error;
-    int inliers = 0, usable = 0;
-    double sum_r2 = 0.0;
-    for (size_t i = 0; i < current.points.size(); i += stride) {
-      ++usable;
-      const Eigen::Vector2d& p = current.points[i];
-      const Eigen::Vector2d q = reference_from_current * p;
-      double d2 = 0.0;
-      const int j = NearestReference(reference, laser_from_robot, window, q, &d2);
-      if (j < 0 || d2 > limit * limit) continue;
-      const Eigen::Vector2d& n = reference.normals[j];
-      const double r = n.dot(q - reference.points[j]);
-      // r = n^T (A (R(theta) p + t) - q_j) for A = reference_from_base: the derivatives
-      // take the normal into the base frame.
-      const Eigen::Vector2d nb(cb * n.x() + sb * n.y(), -sb * n.x() + cb * n.y());
-      const Eigen::Vector3d jac(
-          nb.x(), nb.y(), nb.x() * (-s * p.x() - c * p.y()) + nb.y() * (c * p.x() - s * p.y()));
-      const double w = std::abs(r) <= options.huber_m() ? 1.0 : options.huber_m() / std::abs(r);
-      hessian += w * inv_var * jac * jac.transpose();
-      gradient += w * inv_var * r * jac;
-      ++inliers;
-      sum_r2 += r * r;
+  Eigen::Matrix3d hessian;
+  const auto iterate = [&](const Eigen::Matrix3d& weight, Eigen::Vector3d* x) {
+    for (int it = 0; it < iterations; ++it) {
+      const double fraction = std::min(1.0, static_cast<double>(it) / shrink_iterations);
+      const double limit =
+          options.max_correspondence_m() +
+          (options.min_correspondence_m() - options.max_correspondence_m()) * fraction;
+      const Pose2D t(x->x(), x->y(), x->z());
+      const Pose2D reference_from_current = reference_from_base * t;
+      const double c = std::cos(t.theta), s = std::sin(t.theta);
+      const Eigen::Vector3d prior_error = PoseInnovation(*x, prior_mean);
+      hessian = weight;
+      Eigen::Vector3d gradient = weight * prior_error;
+      int inliers = 0, usable = 0;
+      double sum_r2 = 0.0;
+      for (size_t i = 0; i < current.points.size(); i += stride) {
+        ++usable;
+        const Eigen::Vector2d& p = current.points[i];
+        const Eigen::Vector2d q = reference_from_current * p;
+        double d2 = 0.0;
+        const int j = NearestReference(reference, laser_from_robot, window, q, &d2);
+        if (j < 0 || d2 > limit * limit) continue;
+        const Eigen::Vector2d& n = reference.normals[j];
+        const double r = n.dot(q - reference.points[j]);
+        // r = n^T (A (R(theta) p + t) - q_j) for A = reference_from_base: the derivatives
+        // take the normal into the base frame.
+        const Eigen::Vector2d nb(cb * n.x() + sb * n.y(), -sb * n.x() + cb * n.y());
+        const Eigen::Vector3d jac(
+            nb.x(), nb.y(), nb.x() * (-s * p.x() - c * p.y()) + nb.y() * (c * p.x() - s * p.y()));
+        const double w = std::abs(r) <= options.huber_m() ? 1.0 : options.huber_m() / std::abs(r);
+        hessian += w * inv_var * jac * jac.transpose();
+        gradient += w * inv_var * r * jac;
+        ++inliers;
+        sum_r2 += r * r;
+      }
+      match.inliers = inliers;
+      match.usable = usable;
+      match.rms_m = inliers > 0 ? std::sqrt(sum_r2 / inliers) : 0.0;
+      bool converged = false;
+      if (!GaussNewtonStep(hessian, gradient, x, &converged)) return false;
+      if (fraction >= 1.0 && converged) break;
     }
-    match.inliers = inliers;
-    match.usable = usable;
-    match.rms_m = inliers > 0 ? std::sqrt(sum_r2 / inliers) : 0.0;
-    bool converged = false;
-    if (!GaussNewtonStep(hessian, gradient, &x, &converged)) return std::nullopt;
-    if (fraction >= 1.0 && converged) break;
-  }
-  if (match.inliers < options.min_inliers() ||
-      match.inliers < options.min_inlier_fraction() * match.usable) {
+    return true;
+  };
+
+  const auto too_few = [&] {
+    return match.inliers < options.min_inliers() ||
+           match.inliers < options.min_inlier_fraction() * match.usable;
+  };
+  Eigen::Vector3d x = prior_mean.vector();
+  if (!iterate(prior_info, &x) || too_few()) return std::nullopt;
+  // An odometry fault (a slipping wheel, a log that lost the sign of reversing) puts the
+  // prior far from where the beams put the robot, and the match fused with it lands in
+  // between. Past the gate the beams are matched again, from there, under the weakened
+  // prior only (with floors they were already), which then just holds the directions the
+  // beams leave open. The gate sees the pull the beams win against the prior, so a prior
+  // far more certain than the beams hides its own fault.
+  const Eigen::Vector3d pull = PoseInnovation(x, prior_mean);
+  match.prior_mahalanobis2 = pull.dot(prior_info_full * pull);
+  match.prior_rejected = options.prior_outlier_chi2() > 0.0 &&
+                         match.prior_mahalanobis2 > options.prior_outlier_chi2();
+  if (match.prior_rejected && !floored &&
+      (!iterate(weakened_prior_info, &x) || too_few())) {
     return std::nullopt;
   }
   if (floored) {
     // The beams' own information B (singular along a corridor), floored, B_f = (B^-1 + F)^-1
-    // = B (I + F B)^-1, fused with the full prior in information form: a direction the
-    // beams leave open keeps the prior, and no singular matrix is inverted.
+    // = B (I + F B)^-1, fused with the prior in information form: a direction the beams
+    // leave open keeps the prior, and no singular matrix is inverted.
     const Eigen::Matrix3d beams_info = hessian - prior_info;
     const Eigen::Matrix3d floored_info = FloorInformation(
         beams_info, options.min_sigma_xy_m(), DegToRad(options.min_sigma_theta_deg()));
-    const Eigen::Vector3d innovation = PoseInnovation(x, prior_mean);
-    hessian = prior_info_full + floored_info;
-    x = prior_mean.vector() + hessian.ldlt().solve(floored_info * innovation);
+    hessian = (match.prior_rejected ? weakened_prior_info : prior_info_full) + floored_info;
+    x = prior_mean.vector() + hessian.ldlt().solve(floored_info * pull);
     if (!x.allFinite()) return std::nullopt;
   }
   match.base_from_current = Pose2D(x.x(), x.y(), x.z());

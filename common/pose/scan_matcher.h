@@ -40,6 +40,11 @@ struct ScanMatch {
   int inliers = 0;     // correspondences within the final distance limit
   int usable = 0;      // points of the current scan that were tried
   double rms_m = 0.0;  // of the inliers' point-to-line residuals
+  // (x - prior)^T P^-1 (x - prior) for the pose x matched under the prior (weakened a
+  // hundredfold with floors), before any rejection.
+  double prior_mahalanobis2 = 0.0;
+  // Past ScanMatchOptions.prior_outlier_chi2: matched again under the weakened prior only.
+  bool prior_rejected = false;
 };
 
 // Matches `current` against `reference`, for the pose base_from_current, starting at and
@@ -48,7 +53,8 @@ struct ScanMatch {
 // `reference_from_base` places it in the reference scan's frame (identity when the
 // reference is that scan; a keyframe's pose relative to it otherwise, taken as exact).
 // nullopt when too few points correspond (min_inliers, min_inlier_fraction): the caller
-// keeps its prior.
+// keeps its prior. A match farther from the prior than ScanMatchOptions.prior_outlier_chi2
+// takes the prior for wrong (ScanMatch.prior_rejected).
 std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& reference_from_base,
                                     const ScanPoints& current, const Pose2D& prior_mean,
                                     const Eigen::Matrix3d& prior_covariance,

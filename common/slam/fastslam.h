@@ -121,6 +121,8 @@ class FastSlam {
   // and refused (too few correspondences).
   uint64_t scan_matches() const { return scan_matches_; }
   uint64_t scan_match_refusals() const { return scan_match_refusals_; }
+  // Scan matches that took the odometry's motion for wrong (scan_match.prior_outlier_chi2).
+  uint64_t odometry_rejections() const { return odometry_rejections_; }
   // Particle updates whose prior the beams-to-map match refined (map_match options), and
   // those where it was tried and refused, summed over particles.
   uint64_t map_matches() const { return map_matches_; }
@@ -185,6 +187,7 @@ class FastSlam {
   uint64_t resamples_ = 0;
   uint64_t scan_matches_ = 0;
   uint64_t scan_match_refusals_ = 0;
+  uint64_t odometry_rejections_ = 0;
   uint64_t map_matches_ = 0;
   uint64_t map_match_refusals_ = 0;
   std::optional<ScanPoints> reference_scan_;  // beams of the keyframe (scan_match options)

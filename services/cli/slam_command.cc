@@ -279,9 +279,12 @@ int RunSlam(const SlamFlags& flags) {
                  static_cast<unsigned long long>(estimator->filter().resamples()),
                  estimator->filter().BestLandmarkCount(), static_cast<unsigned long long>(refused));
     if (fastslam.scan_match().enabled()) {
-      std::fprintf(stderr, "mrslam slam: scan matching refined %llu fused scans' motion, refused %llu\n",
+      std::fprintf(stderr,
+                   "mrslam slam: scan matching refined %llu fused scans' motion, refused %llu, "
+                   "took the odometry for wrong %llu times\n",
                    static_cast<unsigned long long>(estimator->filter().scan_matches()),
-                   static_cast<unsigned long long>(estimator->filter().scan_match_refusals()));
+                   static_cast<unsigned long long>(estimator->filter().scan_match_refusals()),
+                   static_cast<unsigned long long>(estimator->filter().odometry_rejections()));
     }
     if (!paths_met_s.empty()) {
       std::sort(paths_met_s.begin(), paths_met_s.end());

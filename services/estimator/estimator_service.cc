@@ -431,6 +431,8 @@ void EstimatorService::PublishHealth(bool force) {
                       {"scan_matches", static_cast<double>(estimator_->filter().scan_matches())},
                       {"scan_match_refusals",
                        static_cast<double>(estimator_->filter().scan_match_refusals())},
+                      {"odometry_rejections",
+                       static_cast<double>(estimator_->filter().odometry_rejections())},
                       {"map_matches", static_cast<double>(estimator_->filter().map_matches())},
                       {"map_match_refusals",
                        static_cast<double>(estimator_->filter().map_match_refusals())},

@@ -142,6 +142,69 @@ TEST(MatchScansTest, KeepsThePriorAlongACorridor) {
   }
 }
 
+// Odometry that lost the sign of reversing: it says 0.1 m ahead, the robot backed 0.1 m.
+TEST(MatchScansTest, TakesAnOdometryThatContradictsTheBeamsForWrong) {
+  const Pose2D a(-2.0, -0.5, 0.3);
+  const Pose2D motion(-0.1, 0.0, DegToRad(1.0));
+  const Pose2D odometry(0.1, 0.0, DegToRad(1.0));
+  const Eigen::Matrix3d prior_cov = Diagonal(0.015, 0.5);
+  int variant = 0;
+  for (ScanMatchOptions options : Variants()) {
+    SCOPED_TRACE(variant++);
+    const std::optional<ScanMatch> trusted = MatchScans(
+        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+    options.set_prior_outlier_chi2(50.0);
+    const std::optional<ScanMatch> gated = MatchScans(
+        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+    ASSERT_TRUE(trusted.has_value());
+    ASSERT_TRUE(gated.has_value());
+    // Trusted, the prior drags the match part of the way towards it ...
+    EXPECT_FALSE(trusted->prior_rejected);
+    EXPECT_GT(trusted->prior_mahalanobis2, 50.0);
+    EXPECT_GT(trusted->base_from_current.x, motion.x + 0.005);
+    // ... past the gate the beams decide, and say how sure they are without it.
+    EXPECT_TRUE(gated->prior_rejected);
+    EXPECT_DOUBLE_EQ(gated->prior_mahalanobis2, trusted->prior_mahalanobis2);
+    EXPECT_NEAR(gated->base_from_current.x, motion.x, 0.002);
+    EXPECT_NEAR(gated->base_from_current.theta, motion.theta, DegToRad(0.1));
+    EXPECT_GT(gated->covariance(0, 0), trusted->covariance(0, 0));
+  }
+}
+
+TEST(MatchScansTest, KeepsAnOdometryThatAgreesWithTheBeams) {
+  const Pose2D a(-2.0, -0.5, 0.3);
+  const Pose2D motion(0.1, 0.01, DegToRad(1.0));
+  const Pose2D odometry(0.11, 0.0, DegToRad(1.2));  // within its 0.015 m and 0.5 deg
+  const Eigen::Matrix3d prior_cov = Diagonal(0.015, 0.5);
+  ScanMatchOptions options;
+  const std::optional<ScanMatch> plain = MatchScans(
+      PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+  options.set_prior_outlier_chi2(50.0);
+  const std::optional<ScanMatch> gated = MatchScans(
+      PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+  ASSERT_TRUE(plain.has_value());
+  ASSERT_TRUE(gated.has_value());
+  EXPECT_FALSE(gated->prior_rejected);
+  EXPECT_LT(gated->prior_mahalanobis2, 50.0);
+  EXPECT_EQ(gated->base_from_current.vector(), plain->base_from_current.vector());
+  EXPECT_EQ(gated->covariance, plain->covariance);
+}
+
+// Along a corridor the beams hold no opinion, so an odometry off along it is no outlier.
+TEST(MatchScansTest, AnOdometryOffAlongACorridorIsNoOutlier) {
+  const Pose2D a(0.0, 0.2, 0.0);
+  const Pose2D motion(0.4, -0.1, DegToRad(4.0));
+  const Pose2D odometry(0.1, -0.1, DegToRad(4.0));  // 0.3 m short: 20 sigma
+  ScanMatchOptions options;
+  options.set_prior_outlier_chi2(50.0);
+  const std::optional<ScanMatch> match =
+      MatchScans(PointsAt(Corridor(), a), Pose2D(), PointsAt(Corridor(), a * motion), odometry,
+                 Diagonal(0.015, 0.5), options);
+  ASSERT_TRUE(match.has_value());
+  EXPECT_FALSE(match->prior_rejected);
+  EXPECT_NEAR(match->base_from_current.x, odometry.x, 0.02);
+}
+
 TEST(MatchScansTest, MatchesAgainstAKeyframeSomeScansBack) {
   // The keyframe was taken at k; the last fused scan at k * keyframe_from_last; the motion
   // prior and the result are relative to that last scan.

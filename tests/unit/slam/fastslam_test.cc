@@ -125,6 +125,37 @@ TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
   EXPECT_EQ(matches, 0u);
 }
 
+TEST_F(FastSlamTest, ScanMatchingTakesAnOdometryThatLostTheSignOfReversingForWrong) {
+  // The robot backs 5 cm per step; the odometry says 5 cm ahead, and is sure of it (5 mm
+  // per step), as fr079.clf's is when that robot reverses.
+  auto run = [&](double gate, uint64_t* rejections) {
+    SetUpScanMatching(true);
+    options_.mutable_motion()->mutable_noise()->set_d_var_per_m(0.0005);
+    options_.mutable_scan_match()->set_prior_outlier_chi2(gate);
+    options_.set_min_update_translation_m(0.0);  // every scan fused
+    auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
+    Pose2D truth(-1.0, -1.0, 0.1);
+    slam->Initialize(Time::FromSeconds(0), truth);
+    for (int k = 0; k <= 10; ++k) {
+      const Time t = Time::FromSeconds(0.5 * k);
+      if (k > 0) {
+        slam->Predict(t, Eigen::Vector2d(0.1, 0.02));
+        truth = truth * Pose2D(-0.05, 0.0, 0.01);
+      }
+      const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
+      EXPECT_EQ(slam->Update(SeeWalls(kRoomWithCorner, truth, t), &scan).scan_matched, k > 0);
+    }
+    *rejections = slam->odometry_rejections();
+    return (slam->particle_pose(0).translation() - truth.translation()).norm();
+  };
+  uint64_t rejections = 0;
+  // Trusted, the prior holds each match near it: 0.5 m of the 1 m backed go missing.
+  EXPECT_GT(run(0.0, &rejections), 0.3);
+  EXPECT_EQ(rejections, 0u);
+  EXPECT_LT(run(50.0, &rejections), 0.05);
+  EXPECT_EQ(rejections, 10u);
+}
+
 TEST_F(FastSlamTest, ScanMatchingAlsoCorrectsTheRowsOfTheScansBetweenUpdates) {
   // Scans every 0.1 s, 4 cm apart, where the odometry says 5 cm: one in four is fused (at
   // 0.2 m of odometry), the others only get a trajectory row, from the odometry.
