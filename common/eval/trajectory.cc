@@ -77,6 +77,12 @@ Status WriteTrajectoryFile(const Trajectory& trajectory, const std::string& path
   return Status::Ok();
 }
 
+Trajectory SensorTrajectory(const Trajectory& trajectory, const Pose2D& robot_from_sensor) {
+  Trajectory out = trajectory;
+  for (StampedPose& row : out) row.pose = row.pose * robot_from_sensor;
+  return out;
+}
+
 Trajectory SortedByStamp(const Trajectory& trajectory) {
   Trajectory sorted = trajectory;
   std::stable_sort(sorted.begin(), sorted.end(),

@@ -34,6 +34,11 @@ Status ReadTrajectoryFile(const std::string& path, Trajectory* trajectory);
 void WriteTrajectory(const Trajectory& trajectory, std::ostream& out);
 Status WriteTrajectoryFile(const Trajectory& trajectory, const std::string& path);
 
+// Each pose composed with a sensor's mounting, map_from_robot * robot_from_sensor: the
+// sensor's trajectory. The benchmark's relations are between laser poses, so a robot
+// whose laser is not at its centre is evaluated on this.
+Trajectory SensorTrajectory(const Trajectory& trajectory, const Pose2D& robot_from_sensor);
+
 // A copy sorted by stamp (stable); of poses sharing one stamp, the first is kept.
 Trajectory SortedByStamp(const Trajectory& trajectory);
 

@@ -1,5 +1,6 @@
-// `mrslam eval --trajectory T (--relations R | --truth GT) [--max-gap S]`: the Kümmerle et
-// al. 2009 relations metric, or the absolute trajectory error after a rigid 2D alignment.
+// `mrslam eval --trajectory T (--relations R | --truth GT) [--max-gap S] [--sensor-mount X Y
+// YAW]`: the Kümmerle et al. 2009 relations metric, or the absolute trajectory error after
+// a rigid 2D alignment.
 
 #include <cstdio>
 #include <iostream>
@@ -19,6 +20,7 @@ struct EvalFlags {
   std::string relations;
   std::string truth;
   double max_gap_s = 0.5;
+  std::vector<double> sensor_mount;  // x y yaw of robot_from_sensor; empty: the robot's
 };
 
 int RunEval(const EvalFlags& flags) {
@@ -26,6 +28,12 @@ int RunEval(const EvalFlags& flags) {
   if (Status s = eval::ReadTrajectoryFile(flags.trajectory, &trajectory); !s.ok()) {
     std::cerr << "mrslam eval: " << s.message() << "\n";
     return 1;
+  }
+  if (!flags.sensor_mount.empty()) {
+    const Pose2D mount(flags.sensor_mount[0], flags.sensor_mount[1], flags.sensor_mount[2]);
+    trajectory = eval::SensorTrajectory(trajectory, mount);
+    std::printf("evaluating the sensor mounted at x %.4f y %.4f yaw %.4f on the robot\n",
+                mount.x, mount.y, mount.theta);
   }
   const Duration max_gap = Duration::Seconds(flags.max_gap_s);
   if (!flags.relations.empty()) {
@@ -95,6 +103,12 @@ Command AddEvalCommand(CLI::App& tool) {
   app->add_option("--max-gap", flags->max_gap_s,
                   "Interpolate a stamp between rows at most this far apart, s (else missed)")
       ->check(CLI::NonNegativeNumber);
+  app->add_option("--sensor-mount", flags->sensor_mount,
+                  "Evaluate the path of a sensor mounted at X Y YAW (m, m, rad) on the robot "
+                  "instead of the robot's: the benchmark's relations are between laser poses "
+                  "(fr079: 0.04 0 0)")
+      ->expected(3)
+      ->check(CLI::Number);
   app->callback([app, relations, truth] {
     if (relations->count() + truth->count() != 1) {
       throw CLI::ValidationError("eval", "give exactly one of --relations or --truth");

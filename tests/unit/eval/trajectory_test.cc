@@ -1,10 +1,12 @@
 #include "common/eval/trajectory.h"
 
+#include <cmath>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "common/eval/relations.h"
+#include "common/eval/relations_metric.h"
 
 namespace mrslam::eval {
 namespace {
@@ -55,6 +57,28 @@ TEST(TrajectoryTest, PoseAtInterpolatesWithinTheGapOnly) {
   EXPECT_FALSE(PoseAt(sorted, Time::FromSeconds(5.0), Duration::Seconds(1.5)).has_value());
   EXPECT_FALSE(PoseAt(sorted, Time::FromSeconds(0.5), Duration::Seconds(1.5)).has_value());
   ASSERT_TRUE(PoseAt(sorted, Time::FromSeconds(10.0), Duration::Zero()).has_value());
+}
+
+// A robot turning on the spot: its laser, 0.04 m ahead, moves on a circle.
+TEST(TrajectoryTest, SensorTrajectoryIsTheMountedSensorsPath) {
+  const Pose2D mount(0.04, 0.0, 0.0);
+  const Trajectory robot = {{Time::FromSeconds(1.0), Pose2D(1.0, 2.0, 0.0)},
+                            {Time::FromSeconds(2.0), Pose2D(1.0, 2.0, kPi / 2)}};
+  const Trajectory laser = SensorTrajectory(robot, mount);
+  ASSERT_EQ(laser.size(), 2u);
+  EXPECT_EQ(laser[1].stamp, robot[1].stamp);
+  EXPECT_NEAR(laser[0].pose.x, 1.04, kTolerance);
+  EXPECT_NEAR(laser[0].pose.y, 2.0, kTolerance);
+  EXPECT_NEAR(laser[1].pose.x, 1.0, kTolerance);
+  EXPECT_NEAR(laser[1].pose.y, 2.04, kTolerance);
+  EXPECT_NEAR(laser[1].pose.theta, kPi / 2, kTolerance);
+  // A relation measured between the laser's poses fits the laser's path, not the robot's:
+  // the turn moved the laser 0.057 m.
+  const std::vector<Relation> relations = {
+      {robot[0].stamp, robot[1].stamp, laser[0].pose.inverse() * laser[1].pose}};
+  EXPECT_NEAR(EvaluateRelations(laser, relations, {}).translation.mean, 0.0, kTolerance);
+  EXPECT_NEAR(EvaluateRelations(robot, relations, {}).translation.mean, 0.04 * std::sqrt(2.0),
+              kTolerance);
 }
 
 TEST(RelationsTest, ParsesBenchmarkRowsAndRejectsNonPlanarOnes) {
