@@ -121,6 +121,12 @@ void Reactor::Run(Duration period, const std::function<void()>& on_idle) {
   }
 }
 
+void Reactor::TakePending() {
+  for (auto& entry : handlers_) {
+    if (entry.second.on_data) entry.second.on_data();
+  }
+}
+
 void Reactor::Stop() {
   stopped_ = true;
   (void)dds_set_guardcondition(guard_.handle(), true);

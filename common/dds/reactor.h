@@ -63,6 +63,10 @@ class Reactor {
   // elapsed), so periodic work runs even when no sample arrives.
   void Run(Duration period, const std::function<void()>& on_idle = {});
 
+  // Takes what every OnData reader already holds, without waiting, also after Stop: a
+  // service that stops keeps the samples that had arrived but not yet been dispatched.
+  void TakePending();
+
   // Wakes the loop and makes Run return. Thread-safe.
   void Stop();
   bool stopped() const { return stopped_.load(); }

@@ -109,6 +109,8 @@ void RecorderService::SpinOnce(Duration timeout) {
 
 void RecorderService::Run() {
   while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(100));
+  // Samples that arrived with the stop are recorded too (a replay's last scans).
+  reactor_.TakePending();
   const Status status = writer_->Close();
   if (!status.ok()) spdlog::error("closing {}: {}", output_, status.message());
   spdlog::info("recorded {} samples to {}", recorded_, output_);

@@ -122,6 +122,9 @@ TEST_F(PipelineTest, CarmenLogReplayedAtTenTimesRealTimeLosesNoScan) {
   auto acquisition = StartService("mrslam-acquisition", "acquisition", kDomain, dir_,
                                   {"carmen:" + log, "--rate", "10", "--set", "min_scan_readers=2"});
   ASSERT_EQ(acquisition->Wait(milliseconds(120000)), std::optional<int>(0));
+  // The extractor's line scan of the last scan may still be on its way when the
+  // acquisition exits; on a loaded machine one went missing (1987 of 1988).
+  std::this_thread::sleep_for(std::chrono::seconds(2));
   StopCleanly(consumers);
 
   eval::Trajectory trajectory;

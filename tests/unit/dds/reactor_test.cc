@@ -71,6 +71,29 @@ TEST_F(ReactorTest, StopFromAnotherThreadEndsRun) {
   EXPECT_EQ(reactor_.WaitAndDispatch(Duration::Milliseconds(10)), 0);
 }
 
+TEST_F(ReactorTest, TakePendingDeliversWhatArrivedBeforeAStop) {
+  std::vector<uint64_t> seqs;
+  reactor_.OnData(reader_, [&](const mrslam_YawRate& m, const dds_sample_info_t&) {
+    seqs.push_back(m.seq);
+  });
+  for (int i = 0; i < 100 && writer_.MatchedReaders() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(writer_.MatchedReaders(), 1u);
+  WriteGyro("chair1", 7);
+  WriteGyro("chair1", 8);
+  reactor_.Stop();
+  EXPECT_EQ(reactor_.WaitAndDispatch(Duration::Milliseconds(10)), 0);  // stopped: no wait
+  // Delivery is asynchronous, even on loopback in one process: poll until both are in.
+  for (int i = 0; i < 100 && seqs.size() < 2; ++i) {
+    reactor_.TakePending();
+    if (seqs.size() < 2) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(seqs, (std::vector<uint64_t>{7, 8}));
+  reactor_.TakePending();  // nothing left: delivers nothing twice
+  EXPECT_EQ(seqs.size(), 2u);
+}
+
 TEST(DdsErrorTest, MessageCarriesTheDdsReturnCodeText) {
   // An invalid domain id: creating a participant fails with a DDS error, not a crash.
   try {
