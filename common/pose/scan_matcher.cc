@@ -132,7 +132,7 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   // Gauss-Newton from *x under the prior information `weight`; false when a step is not
   // finite. Leaves the last iteration's Hessian (prior included) and inlier counts.
   ScanMatch match;
-  Eigen::Matrix3d hessian;
+  Eigen::Matrix3d hessian = prior_info;
   const auto iterate = [&](const Eigen::Matrix3d& weight, Eigen::Vector3d* x) {
     for (int it = 0; it < iterations; ++it) {
       const double fraction = std::min(1.0, static_cast<double>(it) / shrink_iterations);
@@ -188,14 +188,22 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   // between. Past the gate the beams are matched again, from there, under the weakened
   // prior only (with floors they were already), which then just holds the directions the
   // beams leave open. The gate sees the pull the beams win against the prior, so a prior
-  // far more certain than the beams hides its own fault.
+  // far more certain than the beams hides its own fault. Should the second match fail,
+  // the first one stands: it is still better than the odometry alone.
   const Eigen::Vector3d pull = PoseInnovation(x, prior_mean);
   match.prior_mahalanobis2 = pull.dot(prior_info_full * pull);
   match.prior_rejected = options.prior_outlier_chi2() > 0.0 &&
                          match.prior_mahalanobis2 > options.prior_outlier_chi2();
-  if (match.prior_rejected && !floored &&
-      (!iterate(weakened_prior_info, &x) || too_few())) {
-    return std::nullopt;
+  if (match.prior_rejected && !floored) {
+    const ScanMatch first = match;
+    const Eigen::Vector3d first_x = x;
+    const Eigen::Matrix3d first_hessian = hessian;
+    if (!iterate(weakened_prior_info, &x) || too_few()) {
+      match = first;
+      match.prior_rejected = false;
+      x = first_x;
+      hessian = first_hessian;
+    }
   }
   if (floored) {
     // The beams' own information B (singular along a corridor), floored, B_f = (B^-1 + F)^-1

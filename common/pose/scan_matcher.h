@@ -54,7 +54,8 @@ struct ScanMatch {
 // reference is that scan; a keyframe's pose relative to it otherwise, taken as exact).
 // nullopt when too few points correspond (min_inliers, min_inlier_fraction): the caller
 // keeps its prior. A match farther from the prior than ScanMatchOptions.prior_outlier_chi2
-// takes the prior for wrong (ScanMatch.prior_rejected).
+// takes the prior for wrong (ScanMatch.prior_rejected) and is matched again under a
+// weakened prior; if that second match fails, the first stands (not rejected).
 std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& reference_from_base,
                                     const ScanPoints& current, const Pose2D& prior_mean,
                                     const Eigen::Matrix3d& prior_covariance,

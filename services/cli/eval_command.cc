@@ -1,10 +1,12 @@
-// `mrslam eval --trajectory T (--relations R | --truth GT) [--max-gap S] [--sensor-mount X Y
-// YAW]`: the Kümmerle et al. 2009 relations metric, or the absolute trajectory error after
-// a rigid 2D alignment.
+// `mrslam eval --trajectory T (--relations R | --truth GT) [--max-gap S]
+// [--sensor-mount X Y YAW]`: the Kümmerle et al. 2009 relations metric, or the absolute
+// trajectory error after a rigid 2D alignment.
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "common/eval/absolute_trajectory_error.h"
 #include "common/eval/relations.h"
@@ -30,6 +32,13 @@ int RunEval(const EvalFlags& flags) {
     return 1;
   }
   if (!flags.sensor_mount.empty()) {
+    for (double value : flags.sensor_mount) {
+      if (!std::isfinite(value)) {
+        std::cerr << "mrslam eval: --sensor-mount needs three finite numbers, got " << value
+                  << "\n";
+        return 1;
+      }
+    }
     const Pose2D mount(flags.sensor_mount[0], flags.sensor_mount[1], flags.sensor_mount[2]);
     trajectory = eval::SensorTrajectory(trajectory, mount);
     std::printf("evaluating the sensor mounted at x %.4f y %.4f yaw %.4f on the robot\n",
@@ -104,11 +113,12 @@ Command AddEvalCommand(CLI::App& tool) {
                   "Interpolate a stamp between rows at most this far apart, s (else missed)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--sensor-mount", flags->sensor_mount,
-                  "Evaluate the path of a sensor mounted at X Y YAW (m, m, rad) on the robot "
-                  "instead of the robot's: the benchmark's relations are between laser poses "
-                  "(fr079: 0.04 0 0)")
+                  "With --relations: evaluate the path of a sensor mounted at X Y YAW (m, m, "
+                  "rad) on the robot instead of the robot's; fr079's relations are between "
+                  "laser poses (0.04 0 0)")
       ->expected(3)
-      ->check(CLI::Number);
+      ->check(CLI::Number)
+      ->excludes(truth);
   app->callback([app, relations, truth] {
     if (relations->count() + truth->count() != 1) {
       throw CLI::ValidationError("eval", "give exactly one of --relations or --truth");

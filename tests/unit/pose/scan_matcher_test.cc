@@ -176,18 +176,21 @@ TEST(MatchScansTest, KeepsAnOdometryThatAgreesWithTheBeams) {
   const Pose2D motion(0.1, 0.01, DegToRad(1.0));
   const Pose2D odometry(0.11, 0.0, DegToRad(1.2));  // within its 0.015 m and 0.5 deg
   const Eigen::Matrix3d prior_cov = Diagonal(0.015, 0.5);
-  ScanMatchOptions options;
-  const std::optional<ScanMatch> plain = MatchScans(
-      PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
-  options.set_prior_outlier_chi2(50.0);
-  const std::optional<ScanMatch> gated = MatchScans(
-      PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
-  ASSERT_TRUE(plain.has_value());
-  ASSERT_TRUE(gated.has_value());
-  EXPECT_FALSE(gated->prior_rejected);
-  EXPECT_LT(gated->prior_mahalanobis2, 50.0);
-  EXPECT_EQ(gated->base_from_current.vector(), plain->base_from_current.vector());
-  EXPECT_EQ(gated->covariance, plain->covariance);
+  int variant = 0;
+  for (ScanMatchOptions options : Variants()) {
+    SCOPED_TRACE(variant++);
+    const std::optional<ScanMatch> plain = MatchScans(
+        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+    options.set_prior_outlier_chi2(50.0);
+    const std::optional<ScanMatch> gated = MatchScans(
+        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+    ASSERT_TRUE(plain.has_value());
+    ASSERT_TRUE(gated.has_value());
+    EXPECT_FALSE(gated->prior_rejected);
+    EXPECT_LT(gated->prior_mahalanobis2, 50.0);
+    EXPECT_EQ(gated->base_from_current.vector(), plain->base_from_current.vector());
+    EXPECT_EQ(gated->covariance, plain->covariance);
+  }
 }
 
 // Along a corridor the beams hold no opinion, so an odometry off along it is no outlier.

@@ -149,7 +149,8 @@ TEST_F(FastSlamTest, ScanMatchingTakesAnOdometryThatLostTheSignOfReversingForWro
     return (slam->particle_pose(0).translation() - truth.translation()).norm();
   };
   uint64_t rejections = 0;
-  // Trusted, the prior holds each match near it: 0.5 m of the 1 m backed go missing.
+  // Trusted, the prior holds each match near it: of the 1 m between the odometry and the
+  // truth, over 0.3 m stays.
   EXPECT_GT(run(0.0, &rejections), 0.3);
   EXPECT_EQ(rejections, 0u);
   EXPECT_LT(run(50.0, &rejections), 0.05);
