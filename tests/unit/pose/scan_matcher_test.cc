@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "common/geometry/angle.h"
@@ -142,20 +143,29 @@ TEST(MatchScansTest, KeepsThePriorAlongACorridor) {
   }
 }
 
+// Two scans of the room `motion` apart from `a`, matched under an odometry prior of 0.015 m
+// and 0.5 deg at `odometry`: with `options` as they are, and with the outlier gate at 50.
+std::pair<std::optional<ScanMatch>, std::optional<ScanMatch>> MatchWithoutAndWithTheGate(
+    const Pose2D& a, const Pose2D& motion, const Pose2D& odometry, ScanMatchOptions options) {
+  const Eigen::Matrix3d prior_cov = Diagonal(0.015, 0.5);
+  const ScanPoints reference = PointsAt(Room(), a), current = PointsAt(Room(), a * motion);
+  std::optional<ScanMatch> without =
+      MatchScans(reference, Pose2D(), current, odometry, prior_cov, options);
+  options.set_prior_outlier_chi2(50.0);
+  std::optional<ScanMatch> with =
+      MatchScans(reference, Pose2D(), current, odometry, prior_cov, options);
+  return {std::move(without), std::move(with)};
+}
+
 // Odometry that lost the sign of reversing: it says 0.1 m ahead, the robot backed 0.1 m.
 TEST(MatchScansTest, TakesAnOdometryThatContradictsTheBeamsForWrong) {
   const Pose2D a(-2.0, -0.5, 0.3);
   const Pose2D motion(-0.1, 0.0, DegToRad(1.0));
   const Pose2D odometry(0.1, 0.0, DegToRad(1.0));
-  const Eigen::Matrix3d prior_cov = Diagonal(0.015, 0.5);
   int variant = 0;
-  for (ScanMatchOptions options : Variants()) {
+  for (const ScanMatchOptions& options : Variants()) {
     SCOPED_TRACE(variant++);
-    const std::optional<ScanMatch> trusted = MatchScans(
-        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
-    options.set_prior_outlier_chi2(50.0);
-    const std::optional<ScanMatch> gated = MatchScans(
-        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+    const auto [trusted, gated] = MatchWithoutAndWithTheGate(a, motion, odometry, options);
     ASSERT_TRUE(trusted.has_value());
     ASSERT_TRUE(gated.has_value());
     // Trusted, the prior drags the match part of the way towards it ...
@@ -175,15 +185,10 @@ TEST(MatchScansTest, KeepsAnOdometryThatAgreesWithTheBeams) {
   const Pose2D a(-2.0, -0.5, 0.3);
   const Pose2D motion(0.1, 0.01, DegToRad(1.0));
   const Pose2D odometry(0.11, 0.0, DegToRad(1.2));  // within its 0.015 m and 0.5 deg
-  const Eigen::Matrix3d prior_cov = Diagonal(0.015, 0.5);
   int variant = 0;
-  for (ScanMatchOptions options : Variants()) {
+  for (const ScanMatchOptions& options : Variants()) {
     SCOPED_TRACE(variant++);
-    const std::optional<ScanMatch> plain = MatchScans(
-        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
-    options.set_prior_outlier_chi2(50.0);
-    const std::optional<ScanMatch> gated = MatchScans(
-        PointsAt(Room(), a), Pose2D(), PointsAt(Room(), a * motion), odometry, prior_cov, options);
+    const auto [plain, gated] = MatchWithoutAndWithTheGate(a, motion, odometry, options);
     ASSERT_TRUE(plain.has_value());
     ASSERT_TRUE(gated.has_value());
     EXPECT_FALSE(gated->prior_rejected);
