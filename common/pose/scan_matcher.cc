@@ -46,11 +46,13 @@ Eigen::Vector2d NormalAt(const std::vector<Eigen::Vector2d>& points, int i, doub
 }
 
 // Index of the reference point nearest to `p` (reference robot frame) among those with a
-// normal, within the bearing window around p's projection; -1 if none.
+// normal, within the bearing window around p's projection; -1 if none. `in_view`: whether
+// p lies within the reference scanner's field of view.
 int NearestReference(const ScanPoints& reference, const Pose2D& laser_from_robot, int window,
-                     const Eigen::Vector2d& p, double* distance2) {
+                     const Eigen::Vector2d& p, double* distance2, bool* in_view) {
   const Eigen::Vector2d in_laser = laser_from_robot * p;
   const double bearing = std::atan2(in_laser.y(), in_laser.x());
+  *in_view = reference.InView(bearing);
   const int n = static_cast<int>(reference.bearings.size());
   const int center = static_cast<int>(
       std::lower_bound(reference.bearings.begin(), reference.bearings.end(), bearing) -
@@ -75,6 +77,14 @@ ScanPoints MakeScanPoints(const LaserScan& scan, const ScanMatchOptions& options
   ScanPoints out;
   out.robot_from_laser = scan.robot_from_laser;
   out.angle_increment = scan.angle_increment;
+  // A single beam or a zero increment says nothing of the span: then everything is in
+  // view, and the in-view retry drops no point.
+  const double beam_count = static_cast<double>(scan.ranges.size());
+  if (beam_count >= 2 && scan.angle_increment != 0.0) {
+    out.view_center =
+        WrapAngle(scan.angle_min + 0.5 * scan.angle_increment * (beam_count - 1.0));
+    out.view_half_width = std::min(kPi, 0.5 * std::abs(scan.angle_increment) * beam_count);
+  }
   // A scan without a sensible maximum (unset, 0) is limited by max_range_m alone.
   const double max_range = scan.range_max > scan.range_min
                                ? std::min<double>(options.max_range_m(), scan.range_max)
@@ -132,6 +142,7 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   // Gauss-Newton from *x under the prior information `weight`; false when a step is not
   // finite. Leaves the last iteration's Hessian (prior included) and inlier counts.
   ScanMatch match;
+  bool view_only = false;
   Eigen::Matrix3d hessian = prior_info;
   const auto iterate = [&](const Eigen::Matrix3d& weight, Eigen::Vector3d* x) {
     for (int it = 0; it < iterations; ++it) {
@@ -148,11 +159,15 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
       int inliers = 0, usable = 0;
       double sum_r2 = 0.0;
       for (size_t i = 0; i < current.points.size(); i += stride) {
-        ++usable;
         const Eigen::Vector2d& p = current.points[i];
         const Eigen::Vector2d q = reference_from_current * p;
         double d2 = 0.0;
-        const int j = NearestReference(reference, laser_from_robot, window, q, &d2);
+        bool in_view = false;
+        const int j = NearestReference(reference, laser_from_robot, window, q, &d2, &in_view);
+        // In the retry, a point the reference scan could not have seen (the robot turned
+        // it into view) is neither paired nor counted against the match.
+        if (view_only && !in_view) continue;
+        ++usable;
         if (j < 0 || d2 > limit * limit) continue;
         const Eigen::Vector2d& n = reference.normals[j];
         const double r = n.dot(q - reference.points[j]);
@@ -182,7 +197,14 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
            match.inliers < options.min_inlier_fraction() * match.usable;
   };
   Eigen::Vector3d x = prior_mean.vector();
-  if (!iterate(prior_info, &x) || too_few()) return std::nullopt;
+  bool matched = iterate(prior_info, &x) && !too_few();
+  if (!matched && options.retry_refused_in_view()) {
+    view_only = true;
+    x = prior_mean.vector();
+    matched = iterate(prior_info, &x) && !too_few();
+    match.retried_in_view = matched;
+  }
+  if (!matched) return std::nullopt;
   // An odometry fault (a slipping wheel, a log that lost the sign of reversing) puts the
   // prior far from where the beams put the robot, and the match fused with it lands in
   // between. Past the gate the beams are matched again, from there, under the weakened

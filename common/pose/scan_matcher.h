@@ -15,6 +15,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/geometry/angle.h"
 #include "common/geometry/pose2d.h"
 #include "common/pose/scan_match_options.pb.h"
 #include "common/sensor/sensor_data.h"
@@ -29,6 +30,14 @@ struct ScanPoints {
   std::vector<double> bearings;  // rad, in the laser frame, increasing
   Pose2D robot_from_laser;
   double angle_increment = 0.0;
+  // The bearings the scanner looked at, valid beams or not, half a beam beyond the outer
+  // ones (rad, laser frame): within view_half_width of view_center, the span may cross pi.
+  // The whole circle (half width pi) for a 360-degree scanner or one of unknown span.
+  double view_center = 0.0;
+  double view_half_width = kPi;
+  bool InView(double bearing) const {
+    return std::abs(AngleDifference(bearing, view_center)) <= view_half_width;
+  }
 };
 
 // Drops invalid beams (NaN, below range_min, at or beyond range_max or max_range_m).
@@ -45,6 +54,8 @@ struct ScanMatch {
   double prior_mahalanobis2 = 0.0;
   // Past ScanMatchOptions.prior_outlier_chi2: matched again under the weakened prior only.
   bool prior_rejected = false;
+  // Refused at first, matched by the ScanMatchOptions.retry_refused_in_view retry.
+  bool retried_in_view = false;
 };
 
 // Matches `current` against `reference`, for the pose base_from_current, starting at and
@@ -52,10 +63,11 @@ struct ScanMatch {
 // positive definite). The base frame is where the motion prior lives (the last fused scan);
 // `reference_from_base` places it in the reference scan's frame (identity when the
 // reference is that scan; a keyframe's pose relative to it otherwise, taken as exact).
-// nullopt when too few points correspond (min_inliers, min_inlier_fraction): the caller
-// keeps its prior. A match farther from the prior than ScanMatchOptions.prior_outlier_chi2
-// takes the prior for wrong (ScanMatch.prior_rejected) and is matched again under a
-// weakened prior; if that second match fails, the first stands (not rejected).
+// nullopt when too few points correspond (min_inliers, min_inlier_fraction), even in the
+// ScanMatchOptions.retry_refused_in_view retry if set: the caller keeps its prior. A match
+// farther from the prior than ScanMatchOptions.prior_outlier_chi2 takes the prior for wrong
+// (ScanMatch.prior_rejected) and is matched again under a weakened prior; if that second
+// match fails, the first stands (not rejected).
 std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& reference_from_base,
                                     const ScanPoints& current, const Pose2D& prior_mean,
                                     const Eigen::Matrix3d& prior_covariance,

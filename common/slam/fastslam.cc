@@ -106,7 +106,7 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
   pending_.clear();
   best_ = 0;
   updates_ = resamples_ = 0;
-  scan_matches_ = scan_match_refusals_ = odometry_rejections_ = 0;
+  scan_matches_ = scan_match_refusals_ = odometry_rejections_ = scan_match_in_view_retries_ = 0;
   map_matches_ = map_match_refusals_ = 0;
   reference_scan_.reset();
   keyframe_from_last_ = Pose2D();
@@ -521,6 +521,7 @@ bool FastSlam::ScanMatchMotion(const std::optional<ScanPoints>& points) {
       keyframe_from_last_ = keyframe_from_last_ * delta_;
       ++scan_matches_;
       if (match->prior_rejected) ++odometry_rejections_;
+      if (match->retried_in_view) ++scan_match_in_view_retries_;
       matched = true;
     } else {
       ++scan_match_refusals_;

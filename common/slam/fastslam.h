@@ -123,6 +123,9 @@ class FastSlam {
   uint64_t scan_match_refusals() const { return scan_match_refusals_; }
   // Scan matches that took the odometry's motion for wrong (scan_match.prior_outlier_chi2).
   uint64_t odometry_rejections() const { return odometry_rejections_; }
+  // Scan matches, among scan_matches(), that were refused and then accepted without the
+  // points the reference scan could not see (scan_match.retry_refused_in_view).
+  uint64_t scan_match_in_view_retries() const { return scan_match_in_view_retries_; }
   // Particle updates whose prior the beams-to-map match refined (map_match options), and
   // those where it was tried and refused, summed over particles.
   uint64_t map_matches() const { return map_matches_; }
@@ -188,6 +191,7 @@ class FastSlam {
   uint64_t scan_matches_ = 0;
   uint64_t scan_match_refusals_ = 0;
   uint64_t odometry_rejections_ = 0;
+  uint64_t scan_match_in_view_retries_ = 0;
   uint64_t map_matches_ = 0;
   uint64_t map_match_refusals_ = 0;
   std::optional<ScanPoints> reference_scan_;  // beams of the keyframe (scan_match options)

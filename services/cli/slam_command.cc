@@ -279,12 +279,15 @@ int RunSlam(const SlamFlags& flags) {
                  static_cast<unsigned long long>(estimator->filter().resamples()),
                  estimator->filter().BestLandmarkCount(), static_cast<unsigned long long>(refused));
     if (fastslam.scan_match().enabled()) {
+      const slam::FastSlam& filter = estimator->filter();
       std::fprintf(stderr,
-                   "mrslam slam: scan matching refined %llu fused scans' motion, refused %llu, "
-                   "took the odometry for wrong %llu times\n",
-                   static_cast<unsigned long long>(estimator->filter().scan_matches()),
-                   static_cast<unsigned long long>(estimator->filter().scan_match_refusals()),
-                   static_cast<unsigned long long>(estimator->filter().odometry_rejections()));
+                   "mrslam slam: scan matching refined %llu fused scans' motion (%llu of them "
+                   "on a retry within the reference scan's view), refused %llu, took the "
+                   "odometry for wrong %llu times\n",
+                   static_cast<unsigned long long>(filter.scan_matches()),
+                   static_cast<unsigned long long>(filter.scan_match_in_view_retries()),
+                   static_cast<unsigned long long>(filter.scan_match_refusals()),
+                   static_cast<unsigned long long>(filter.odometry_rejections()));
     }
     if (!paths_met_s.empty()) {
       std::sort(paths_met_s.begin(), paths_met_s.end());

@@ -433,6 +433,8 @@ void EstimatorService::PublishHealth(bool force) {
                        static_cast<double>(estimator_->filter().scan_match_refusals())},
                       {"odometry_rejections",
                        static_cast<double>(estimator_->filter().odometry_rejections())},
+                      {"scan_match_in_view_retries",
+                       static_cast<double>(estimator_->filter().scan_match_in_view_retries())},
                       {"map_matches", static_cast<double>(estimator_->filter().map_matches())},
                       {"map_match_refusals",
                        static_cast<double>(estimator_->filter().map_match_refusals())},

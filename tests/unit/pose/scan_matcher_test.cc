@@ -39,6 +39,38 @@ TEST(MakeScanPointsTest, DropsInvalidBeamsAndGivesWallPointsNormals) {
   EXPECT_GT(with_normal, static_cast<int>(0.8 * points.points.size()));
 }
 
+TEST(MakeScanPointsTest, KnowsTheBearingsTheScannerLookedAt) {
+  // 181 beams over 180 degrees, the outer ones invalid: the view is the scanner's, half a
+  // beam beyond its outer beams, whatever they returned.
+  LaserScan scan = ScanWalls(Room(), Pose2D(-2, 0, 0), Time());
+  scan.ranges.front() = scan.ranges.back() = std::nanf("");
+  const ScanPoints half_circle = MakeScanPoints(scan, ScanMatchOptions());
+  EXPECT_NEAR(half_circle.view_center, 0.0, 1e-12);
+  EXPECT_NEAR(half_circle.view_half_width, DegToRad(90.5), 1e-9);
+  EXPECT_TRUE(half_circle.InView(DegToRad(90.4)));
+  EXPECT_FALSE(half_circle.InView(DegToRad(-90.6)));
+  // The same scanner listed right to left, and one looking backwards across pi.
+  LaserScan reversed = scan;
+  reversed.angle_min = -scan.angle_min;
+  reversed.angle_increment = -scan.angle_increment;
+  EXPECT_NEAR(MakeScanPoints(reversed, ScanMatchOptions()).view_half_width, DegToRad(90.5),
+              1e-9);
+  LaserScan backwards = scan;
+  backwards.angle_min = DegToRad(90.0);
+  const ScanPoints behind = MakeScanPoints(backwards, ScanMatchOptions());
+  EXPECT_TRUE(behind.InView(DegToRad(179.0)));
+  EXPECT_TRUE(behind.InView(DegToRad(-100.0)));
+  EXPECT_FALSE(behind.InView(DegToRad(80.0)));
+  EXPECT_FALSE(behind.InView(0.0));
+  // A 360-degree scanner sees all round, and a scan that gives no span is taken to.
+  const ScanPoints full_circle = MakeScanPoints(
+      ScanWalls(Room(), Pose2D(-2, 0, 0), Time(), 361, 2.0 * kPi), ScanMatchOptions());
+  EXPECT_EQ(full_circle.view_half_width, kPi);
+  LaserScan no_increment = scan;
+  no_increment.angle_increment = 0.0;
+  EXPECT_EQ(MakeScanPoints(no_increment, ScanMatchOptions()).view_half_width, kPi);
+}
+
 // The options the filter may run with: beams at face value, and floored.
 std::vector<ScanMatchOptions> Variants() {
   ScanMatchOptions plain, floored;
@@ -211,6 +243,61 @@ TEST(MatchScansTest, AnOdometryOffAlongACorridorIsNoOutlier) {
   ASSERT_TRUE(match.has_value());
   EXPECT_FALSE(match->prior_rejected);
   EXPECT_NEAR(match->base_from_current.x, odometry.x, 0.02);
+}
+
+// Turning 30 degrees, a 180-degree scanner brings a sixth of its points into view that the
+// reference scan could not have seen; here the inlier fraction is set where that alone
+// refuses the match, and the odometry's turn is 15 degrees short.
+TEST(MatchScansTest, RetriesARefusedTurnWithoutWhatTheReferenceCouldNotSee) {
+  const Pose2D a(-2.0, -0.5, 0.3);
+  const Pose2D motion(0.05, 0.0, DegToRad(30.0));
+  const Pose2D odometry(0.05, 0.0, DegToRad(15.0));
+  const ScanPoints reference = PointsAt(Room(), a), current = PointsAt(Room(), a * motion);
+  int variant = 0;
+  for (ScanMatchOptions options : Variants()) {
+    SCOPED_TRACE(variant++);
+    options.set_min_inlier_fraction(0.9);
+    EXPECT_FALSE(
+        MatchScans(reference, Pose2D(), current, odometry, Diagonal(0.05, 5.0), options));
+    options.set_retry_refused_in_view(true);
+    const std::optional<ScanMatch> retried =
+        MatchScans(reference, Pose2D(), current, odometry, Diagonal(0.05, 5.0), options);
+    ASSERT_TRUE(retried.has_value());
+    EXPECT_TRUE(retried->retried_in_view);
+    EXPECT_NEAR(retried->base_from_current.x, motion.x, 0.005);
+    EXPECT_NEAR(retried->base_from_current.y, motion.y, 0.005);
+    EXPECT_NEAR(retried->base_from_current.theta, motion.theta, DegToRad(0.1));
+    // 30 of the 181 points were turned into view.
+    EXPECT_NEAR(retried->usable, 151, 2);
+  }
+}
+
+TEST(MatchScansTest, TheRetryLeavesAMatchThatWasNotRefusedAsItWas) {
+  const Pose2D a(-2.0, -0.5, 0.3);
+  const Pose2D motion(0.05, 0.0, DegToRad(30.0));
+  const ScanPoints reference = PointsAt(Room(), a), current = PointsAt(Room(), a * motion);
+  ScanMatchOptions options;
+  const std::optional<ScanMatch> plain =
+      MatchScans(reference, Pose2D(), current, motion, Diagonal(0.05, 5.0), options);
+  options.set_retry_refused_in_view(true);
+  const std::optional<ScanMatch> with_retry =
+      MatchScans(reference, Pose2D(), current, motion, Diagonal(0.05, 5.0), options);
+  ASSERT_TRUE(plain.has_value());
+  ASSERT_TRUE(with_retry.has_value());
+  EXPECT_FALSE(with_retry->retried_in_view);
+  EXPECT_EQ(with_retry->usable, 181);  // the points turned into view counted
+  EXPECT_EQ(with_retry->base_from_current.vector(), plain->base_from_current.vector());
+  EXPECT_EQ(with_retry->covariance, plain->covariance);
+}
+
+TEST(MatchScansTest, ARetryThatStillFindsTooFewCorrespondencesIsRefused) {
+  // The current scan is of another place altogether: in view or not, little corresponds.
+  const Pose2D a(-2.0, -0.5, 0.3);
+  const ScanPoints reference = PointsAt(Room(), a), elsewhere = PointsAt(Corridor(), Pose2D());
+  ScanMatchOptions options;
+  options.set_retry_refused_in_view(true);
+  EXPECT_FALSE(MatchScans(reference, Pose2D(), elsewhere, Pose2D(), Diagonal(0.05, 5.0),
+                          options));
 }
 
 TEST(MatchScansTest, MatchesAgainstAKeyframeSomeScansBack) {

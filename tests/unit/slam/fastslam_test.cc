@@ -1,6 +1,7 @@
 #include "common/slam/fastslam.h"
 
 #include <cmath>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -155,6 +156,35 @@ TEST_F(FastSlamTest, ScanMatchingTakesAnOdometryThatLostTheSignOfReversingForWro
   EXPECT_EQ(rejections, 0u);
   EXPECT_LT(run(50.0, &rejections), 0.05);
   EXPECT_EQ(rejections, 10u);
+}
+
+TEST_F(FastSlamTest, CountsTheTurnsMatchedOnlyWithinTheReferenceScansView) {
+  // Turns of 30 degrees per step that the odometry reports as 15, with an inlier fraction
+  // that the points a 180-degree scanner turns into view are enough to refuse.
+  auto run = [&](bool retry) {
+    SetUpScanMatching(true);
+    // A turn of 15 deg then has a sigma of 5 deg, so the 15 deg short turn stays plausible.
+    options_.mutable_motion()->mutable_noise()->set_phi_var_per_rad(0.03);
+    options_.mutable_scan_match()->set_min_inlier_fraction(0.9);
+    options_.mutable_scan_match()->set_retry_refused_in_view(retry);
+    options_.set_min_update_translation_m(0.0);
+    auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
+    Pose2D truth(-2.0, -0.5, 0.3);
+    slam->Initialize(Time::FromSeconds(0), truth);
+    for (int k = 0; k <= 3; ++k) {
+      const Time t = Time::FromSeconds(0.5 * k);
+      if (k > 0) {
+        slam->Predict(t, Eigen::Vector2d(0.1, DegToRad(30.0)));
+        truth = truth * Pose2D(0.05, 0.0, DegToRad(30.0));
+      }
+      const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
+      slam->Update(SeeWalls(kRoomWithCorner, truth, t), &scan);
+    }
+    return std::make_tuple(slam->scan_matches(), slam->scan_match_in_view_retries(),
+                           slam->scan_match_refusals());
+  };
+  EXPECT_EQ(run(false), std::make_tuple(0u, 0u, 3u));
+  EXPECT_EQ(run(true), std::make_tuple(3u, 3u, 0u));
 }
 
 TEST_F(FastSlamTest, ScanMatchingAlsoCorrectsTheRowsOfTheScansBetweenUpdates) {
