@@ -13,6 +13,11 @@ endif()
 
 option(MRSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MRSLAM_BUILD_TESTS "Build the unit, integration and system tests" ON)
+# deploy/test.sh builds the unit tests only under the sanitizers and the integration tests
+# only without them: each compiled once, which keeps CI within its time on two cores.
+option(MRSLAM_BUILD_UNIT_TESTS "With MRSLAM_BUILD_TESTS: the unit tests (tests/unit)" ON)
+option(MRSLAM_BUILD_INTEGRATION_TESTS
+  "With MRSLAM_BUILD_TESTS: the integration and system tests (tests/integration, tests/system)" ON)
 option(MRSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(MRSLAM_WERROR "Treat warnings in our own code as errors" OFF)
 option(MRSLAM_BUILD_SERVICES "Build the services and the mrslam tool (off: libraries and unit tests only)" ON)

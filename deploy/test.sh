@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # The test command (README quickstart, second command; .ci/run calls it and nothing else):
-# installs the Debian packages, configures, builds everything (benchmarks included, so
-# they keep compiling), runs the whole ctest suite except the benchmarks, then builds the
-# unit tests again with AddressSanitizer + UndefinedBehaviorSanitizer and runs them.
+# installs the Debian packages, configures, builds the libraries, services, integration and
+# system tests and benchmarks (so they keep compiling) and runs those tests; then builds the
+# libraries and unit tests with AddressSanitizer + UndefinedBehaviorSanitizer and runs the
+# unit tests there. Each test is compiled and run once (compiling the unit tests in both
+# builds took CI to 29.5 min of its 30 on a slow two-core machine). --no-sanitize: one
+# plain build with every test, unit tests included.
 #
 #   deploy/test.sh [--no-sanitize] [--jobs N]
 set -euo pipefail
@@ -23,10 +26,16 @@ done
 start=$(date +%s)
 deploy/install-deps.sh
 
+unit_here=$(( 1 - sanitize ))  # the unit tests: in build-asan/ unless --no-sanitize
+# -g1: line tables only, enough for file:line in backtraces and sanitizer reports, and a
+# quarter less compile time than -g on the Eigen-heavy files.
 echo "== configure and build (build/)"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMRSLAM_WERROR=ON >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMRSLAM_WERROR=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DMRSLAM_BUILD_UNIT_TESTS=$unit_here -DMRSLAM_BUILD_INTEGRATION_TESTS=ON >/dev/null
 cmake --build build -j"$jobs"
-echo "== ctest (all but the benchmarks)"
+echo "== ctest (all but the benchmarks$([[ $unit_here -eq 1 ]] || echo ', the unit tests'))"
 ctest --test-dir build -LE bench -j"$jobs" --output-on-failure --timeout 300
 
 if [[ $sanitize -eq 1 ]]; then
@@ -34,9 +43,9 @@ if [[ $sanitize -eq 1 ]]; then
   # are exercised by the integration tests above.
   echo "== ASan + UBSan build of the libraries and unit tests (build-asan/)"
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DMRSLAM_SANITIZE=ON -DMRSLAM_BUILD_BENCHMARKS=OFF -DMRSLAM_BUILD_SERVICES=OFF \
-    -DMRSLAM_WERROR=ON >/dev/null
+    -DMRSLAM_BUILD_UNIT_TESTS=ON -DMRSLAM_BUILD_INTEGRATION_TESTS=OFF -DMRSLAM_WERROR=ON >/dev/null
   cmake --build build-asan -j"$jobs"
   echo "== ctest -L unit under sanitizers"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
