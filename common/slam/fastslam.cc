@@ -203,6 +203,16 @@ bool FastSlam::InView(const LineLandmark& landmark, const Pose2D& map_from_laser
   // long enough, and does not start when all samples would not do.
   const double min_length = options_.min_visible_length_m();
   if (length * kSamples / kSamples < min_length) return false;
+  // Most candidates lie beyond view_range_m (the query reaches the farthest line seen):
+  // when the whole segment does, by more than any rounding, no sample is visible, and the
+  // answer is the loop's with none counted.
+  const Eigen::Vector2d along = landmark.last_point - landmark.first_point;
+  const Eigen::Vector2d to_laser = map_from_laser.translation() - landmark.first_point;
+  const double squared = along.squaredNorm();
+  const double t = squared > 0.0 ? std::clamp(to_laser.dot(along) / squared, 0.0, 1.0) : 0.0;
+  if ((to_laser - t * along).norm() > options_.view_range_m() + 1e-6) {
+    return !(length * 0 / kSamples < min_length);
+  }
   const Eigen::Vector2d normal = landmark.line.normal();
   int visible = 0;
   for (int k = 0; k < kSamples; ++k) {

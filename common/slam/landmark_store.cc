@@ -84,8 +84,20 @@ void LandmarkStore::Remove(uint32_t slot) {
 void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin,
                           std::vector<uint32_t>* slots) const {
   slots->clear();
+  // A landmark sits in every cell its segment crosses, so a query meets most slots several
+  // times: a stamp per slot (this thread's, as stores are read from several threads) keeps
+  // the first meeting only, before the landmark itself is read (a cache miss each).
+  thread_local std::vector<uint32_t> met_in_query;
+  thread_local uint32_t query_number = 0;
+  if (met_in_query.size() < num_slots_) met_in_query.resize(num_slots_, 0);
+  if (++query_number == 0) {  // wrapped: no stamp may look current
+    std::fill(met_in_query.begin(), met_in_query.end(), 0);
+    query_number = 1;
+  }
   const auto add_cell = [&](const Cell& cell) {
     for (uint32_t slot : cell) {
+      if (met_in_query[slot] == query_number) continue;
+      met_in_query[slot] = query_number;
       if (at(slot).alive) slots->push_back(slot);
     }
   };
@@ -114,9 +126,8 @@ void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
       if (it != cells_.end() && it->first == key) add_cell(*it->second);
     });
   }
-  // Slot order (deterministic association), each slot once.
+  // Slot order (deterministic association); each slot is there once already.
   std::sort(slots->begin(), slots->end());
-  slots->erase(std::unique(slots->begin(), slots->end()), slots->end());
 }
 
 std::vector<LineLandmark> LandmarkStore::AliveLandmarks() const {

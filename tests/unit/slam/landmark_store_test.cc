@@ -76,6 +76,34 @@ TEST_F(LandmarkStoreTest, QueryFindsOnlyNearbyLiveLandmarks) {
   EXPECT_EQ(store_.num_alive(), 39u);
 }
 
+TEST(LandmarkStorePointQueryTest, AWallAcrossManyCellsComesOnceFromEachStoreInTurn) {
+  // 12 m walls cross six or seven 2 m cells each; two stores of different sizes queried
+  // in turn (their slot numbers overlap) each give every one of their walls once.
+  const auto walls = [](int count) {
+    LandmarkStore store(2.0);
+    for (int k = 0; k < count; ++k) {
+      LineLandmark landmark;
+      landmark.id = k;
+      landmark.first_point = Eigen::Vector2d(-6.0, 0.5 * k);
+      landmark.last_point = Eigen::Vector2d(6.0, 0.5 * k);
+      landmark.line = {0.5 * k, kPi / 2};
+      store.Add(landmark);
+    }
+    return store;
+  };
+  LandmarkStore small = walls(3), large = walls(20);
+  std::vector<uint32_t> expected_small = {0, 1, 2}, expected_large(20), found;
+  for (uint32_t k = 0; k < 20; ++k) expected_large[k] = k;
+  for (int round = 0; round < 3; ++round) {
+    large.Query({0.0, 5.0}, {0.0, 5.0}, 12.0, &found);
+    EXPECT_EQ(found, expected_large);
+    small.Query({0.0, 0.0}, {0.0, 0.0}, 12.0, &found);
+    EXPECT_EQ(found, expected_small);
+    large.Query({-8.0, 5.0}, {8.0, 5.0}, 6.0, &found);  // the segment path
+    EXPECT_EQ(found, expected_large);
+  }
+}
+
 TEST(LandmarkStorePointQueryTest, FindsEveryNearLandmarkInAllFourQuadrants) {
   // Short walls scattered around the origin, so that cells of negative and non-negative
   // index (keyed differently) are both queried, around points on either side of the axes.
