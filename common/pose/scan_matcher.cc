@@ -46,13 +46,13 @@ Eigen::Vector2d NormalAt(const std::vector<Eigen::Vector2d>& points, int i, doub
 }
 
 // Index of the reference point nearest to `p` (reference robot frame) among those with a
-// normal, within the bearing window around p's projection; -1 if none. `in_view`: whether
-// p lies within the reference scanner's field of view.
+// normal, within the bearing window around p's projection; -1 if none. `in_view`, if not
+// null: whether p lies within the reference scanner's field of view.
 int NearestReference(const ScanPoints& reference, const Pose2D& laser_from_robot, int window,
                      const Eigen::Vector2d& p, double* distance2, bool* in_view) {
   const Eigen::Vector2d in_laser = laser_from_robot * p;
   const double bearing = std::atan2(in_laser.y(), in_laser.x());
-  *in_view = reference.InView(bearing);
+  if (in_view != nullptr) *in_view = reference.InView(bearing);
   const int n = static_cast<int>(reference.bearings.size());
   const int center = static_cast<int>(
       std::lower_bound(reference.bearings.begin(), reference.bearings.end(), bearing) -
@@ -162,8 +162,9 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
         const Eigen::Vector2d& p = current.points[i];
         const Eigen::Vector2d q = reference_from_current * p;
         double d2 = 0.0;
-        bool in_view = false;
-        const int j = NearestReference(reference, laser_from_robot, window, q, &d2, &in_view);
+        bool in_view = true;  // asked in the retry only
+        const int j = NearestReference(reference, laser_from_robot, window, q, &d2,
+                                       view_only ? &in_view : nullptr);
         // In the retry, a point the reference scan could not have seen (the robot turned
         // it into view) is neither paired nor counted against the match.
         if (view_only && !in_view) continue;

@@ -194,11 +194,8 @@ bool FastSlam::InView(const LineLandmark& landmark, const Pose2D& map_from_laser
   constexpr int kSamples = 12;
   // Walls seen this close to edge-on give no line.
   static const double kMinIncidenceCos = std::cos(DegToRad(75.0));
-  // laser_from_map * p of every sample with one sine and cosine (Pose2D's operator* takes
-  // them per point), in the same arithmetic.
-  const Pose2D laser_from_map = map_from_laser.inverse();
-  const double c = std::cos(laser_from_map.theta), s = std::sin(laser_from_map.theta);
-  const double length = (landmark.last_point - landmark.first_point).norm();
+  const Eigen::Vector2d along = landmark.last_point - landmark.first_point;
+  const double length = along.norm();
   // The visible length is length * visible / kSamples; the loop stops as soon as it is
   // long enough, and does not start when all samples would not do.
   const double min_length = options_.min_visible_length_m();
@@ -206,20 +203,22 @@ bool FastSlam::InView(const LineLandmark& landmark, const Pose2D& map_from_laser
   // Most candidates lie beyond view_range_m (the query reaches the farthest line seen):
   // when the whole segment does, by more than any rounding, no sample is visible, and the
   // answer is the loop's with none counted.
-  const Eigen::Vector2d along = landmark.last_point - landmark.first_point;
   const Eigen::Vector2d to_laser = map_from_laser.translation() - landmark.first_point;
   const double squared = along.squaredNorm();
   const double t = squared > 0.0 ? std::clamp(to_laser.dot(along) / squared, 0.0, 1.0) : 0.0;
   if ((to_laser - t * along).norm() > options_.view_range_m() + 1e-6) {
     return !(length * 0 / kSamples < min_length);
   }
+  // laser_from_map * p of every sample with one sine and cosine (Pose2D's operator* takes
+  // them per point), in the same arithmetic.
+  const Pose2D laser_from_map = map_from_laser.inverse();
+  const double c = std::cos(laser_from_map.theta), s = std::sin(laser_from_map.theta);
   const Eigen::Vector2d normal = landmark.line.normal();
   int visible = 0;
   for (int k = 0; k < kSamples; ++k) {
     // Stop when even the samples left would not make it long enough.
     if (length * (visible + kSamples - k) / kSamples < min_length) return false;
-    const Eigen::Vector2d p = landmark.first_point + (landmark.last_point - landmark.first_point) *
-                                                         ((k + 0.5) / kSamples);
+    const Eigen::Vector2d p = landmark.first_point + along * ((k + 0.5) / kSamples);
     const Eigen::Vector2d q(laser_from_map.x + c * p.x() - s * p.y(),
                             laser_from_map.y + s * p.x() + c * p.y());
     const double r = q.norm();
