@@ -10,14 +10,21 @@ namespace mrslam::slam {
 
 namespace {
 
+// nu^T adj(S) nu, the squared Mahalanobis distance times det S (S^-1 = adj(S) / det);
+// `det` gets S's determinant.
+double AdjugateQuadratic(const Eigen::Vector2d& nu, const Eigen::Matrix2d& s, double* det) {
+  *det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+  // adj(S) = [[s11, -s01], [-s10, s00]].
+  return s(1, 1) * nu.x() * nu.x() - (s(0, 1) + s(1, 0)) * nu.x() * nu.y() +
+         s(0, 0) * nu.y() * nu.y();
+}
+
 // The squared Mahalanobis distance of nu under S, infinite when S is not positive
 // definite; `det` gets S's determinant.
 double Mahalanobis2(const Eigen::Vector2d& nu, const Eigen::Matrix2d& s, double* det) {
-  *det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+  const double quadratic = AdjugateQuadratic(nu, s, det);
   if (!(*det > 0.0)) return std::numeric_limits<double>::infinity();
-  // S^-1 = [[s11, -s01], [-s10, s00]] / det.
-  return (s(1, 1) * nu.x() * nu.x() - (s(0, 1) + s(1, 0)) * nu.x() * nu.y() +
-          s(0, 0) * nu.y() * nu.y()) / *det;
+  return quadratic / *det;
 }
 
 double LogLikelihood(double mahalanobis2, double det) {
@@ -84,13 +91,19 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
   std::vector<Pair> pairs;
   for (size_t i = 0; i < n; ++i) {
     const LineMeasurement& z = measurements[i];
+    double nearest = std::numeric_limits<double>::infinity();
     for (size_t j = 0; j < candidates.size(); ++j) {
       const Predicted& p = predicted[j];
       const Eigen::Vector2d nu = MeasurementResidual(z, p.line);
       const Eigen::Matrix2d s = p.hph + z.covariance;
+      // Mahalanobis2, with most pairs left before its division: a pair cannot matter when
+      // d2 >= max(gate, nearest), and most are so far beyond that a test on d2 * det, with
+      // a margin far above its rounding, tells. Pairs near the bound get the exact test.
       double det;
-      const double d2 = Mahalanobis2(nu, s, &det);
-      double& nearest = (*result)[i].nearest_mahalanobis2;
+      const double quadratic = AdjugateQuadratic(nu, s, &det);
+      if (!(det > 0.0)) continue;  // d2 infinite
+      if (quadratic > std::max(options.gate_chi2, nearest) * det * (1.0 + 1e-9)) continue;
+      const double d2 = quadratic / det;
       if (d2 >= options.gate_chi2 && d2 >= nearest) continue;  // cannot matter: skip overlap
       // SegmentsOverlap, with the landmark's sine and cosine computed once.
       const double a1 = AlongLine(p.cos_theta, p.sin_theta, first[i]);
@@ -102,6 +115,7 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
                          static_cast<uint32_t>(j)});
       }
     }
+    (*result)[i].nearest_mahalanobis2 = nearest;
   }
   // Most likely pairs first; ties in (measurement, candidate) order: deterministic.
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {

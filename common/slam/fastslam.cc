@@ -189,8 +189,15 @@ void FastSlam::AddPriorFloors(Eigen::Matrix3d* cov) const {
   (*cov)(2, 2) += sth * sth;
 }
 
-bool FastSlam::InView(const LineLandmark& landmark, const Pose2D& map_from_laser,
+FastSlam::LaserView::LaserView(const Pose2D& map_from_laser_in)
+    : map_from_laser(map_from_laser_in),
+      laser_from_map(map_from_laser_in.inverse()),
+      cos_theta(std::cos(laser_from_map.theta)),
+      sin_theta(std::sin(laser_from_map.theta)) {}
+
+bool FastSlam::InView(const LineLandmark& landmark, const LaserView& view,
                       const LaserScan* scan) const {
+  const Pose2D& map_from_laser = view.map_from_laser;
   constexpr int kSamples = 12;
   // Walls seen this close to edge-on give no line.
   static const double kMinIncidenceCos = std::cos(DegToRad(75.0));
@@ -209,10 +216,10 @@ bool FastSlam::InView(const LineLandmark& landmark, const Pose2D& map_from_laser
   if ((to_laser - t * along).norm() > options_.view_range_m() + 1e-6) {
     return !(length * 0 / kSamples < min_length);
   }
-  // laser_from_map * p of every sample with one sine and cosine (Pose2D's operator* takes
-  // them per point), in the same arithmetic.
-  const Pose2D laser_from_map = map_from_laser.inverse();
-  const double c = std::cos(laser_from_map.theta), s = std::sin(laser_from_map.theta);
+  // laser_from_map * p of every sample with the view's sine and cosine (Pose2D's operator*
+  // takes them per point), in the same arithmetic.
+  const Pose2D& laser_from_map = view.laser_from_map;
+  const double c = view.cos_theta, s = view.sin_theta;
   const Eigen::Vector2d normal = landmark.line.normal();
   int visible = 0;
   for (int k = 0; k < kSamples; ++k) {
@@ -394,13 +401,13 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
     }
     // Misses: landmarks that should have been seen and were not (PAPER.md 4: "unstable
     // features (seen too rarely while in view) are removed").
-    const Pose2D map_from_laser = pose * lines.robot_from_laser;
+    const LaserView view(pose * lines.robot_from_laser);
     for (uint32_t slot : candidates_) {
       bool was_matched = false;
       for (const LineAssociation& a : associations_) was_matched |= a.slot == slot;
       if (was_matched) continue;
       const LineLandmark& landmark = own_map.at(slot);
-      if (!InView(landmark, map_from_laser, scan)) continue;
+      if (!InView(landmark, view, scan)) continue;
       // Negative information: a wall this particle's map puts in view that no line matched
       // speaks against the particle's pose, in proportion to how sure the map is of it.
       outcome.log_weight += options_.missed_landmark_log_weight() *

@@ -156,10 +156,17 @@ class FastSlam {
                                  const std::vector<double>& log_floors, const LineScan& lines,
                                  const LaserScan* scan, double query_radius,
                                  const SharedOffsets& offsets, Particle* particle);
-  // Whether at least min_visible_length_m of a landmark's segment is in view of the laser at
-  // `map_from_laser` (within range, not edge-on, not occluded in `scan`).
-  bool InView(const LineLandmark& landmark, const Pose2D& map_from_laser,
-              const LaserScan* scan) const;
+  // The laser's pose both ways, with the inverse's rotation: worked out once per particle
+  // for all the landmarks InView tests.
+  struct LaserView {
+    explicit LaserView(const Pose2D& map_from_laser_in);
+    Pose2D map_from_laser;
+    Pose2D laser_from_map;
+    double cos_theta, sin_theta;  // of laser_from_map
+  };
+  // Whether at least min_visible_length_m of a landmark's segment is in view of the laser
+  // (within range, not edge-on, not occluded in `scan`).
+  bool InView(const LineLandmark& landmark, const LaserView& view, const LaserScan* scan) const;
   Eigen::Matrix3d PriorCovariance(const Pose2D& pose_at_update) const;
   // Adds the floors of the motion prior (min_prior_sigma_*) to a covariance of (x, y, theta).
   void AddPriorFloors(Eigen::Matrix3d* cov) const;

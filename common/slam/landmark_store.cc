@@ -34,15 +34,23 @@ void LandmarkStore::ForEachCell(const Eigen::Vector2d& a, const Eigen::Vector2d&
 }
 
 void LandmarkStore::AddToCell(CellKey key, uint32_t slot) {
-  auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
-                             [](const auto& cell, CellKey k) { return cell.first < k; });
-  if (it == cells_.end() || it->first != key) {
-    it = cells_.insert(it, {key, std::make_shared<Cell>()});
+  const std::vector<CellKey>& keys = cells_->keys;
+  const size_t c = std::lower_bound(keys.begin(), keys.end(), key) - keys.begin();
+  const bool exists = c < keys.size() && keys[c] == key;
+  if (exists) {
+    const auto first = cells_->slots.begin() + cells_->begins[c];
+    const auto last = cells_->slots.begin() + cells_->begins[c + 1];
+    if (std::find(first, last, slot) != last) return;
   }
-  Cell& cell = *it->second;
-  if (std::find(cell.begin(), cell.end(), slot) != cell.end()) return;
-  if (it->second.use_count() > 1) it->second = std::make_shared<Cell>(cell);
-  it->second->push_back(slot);
+  if (cells_.use_count() > 1) cells_ = std::make_shared<CellIndex>(*cells_);
+  CellIndex& index = *cells_;
+  if (!exists) {
+    // An empty cell where the cell now at c starts (or at the end).
+    index.keys.insert(index.keys.begin() + c, key);
+    index.begins.insert(index.begins.begin() + c, index.begins[c]);
+  }
+  index.slots.insert(index.slots.begin() + index.begins[c + 1], slot);
+  for (size_t later = c + 1; later < index.begins.size(); ++later) ++index.begins[later];
 }
 
 uint32_t LandmarkStore::Add(const LineLandmark& landmark) {
@@ -54,6 +62,8 @@ uint32_t LandmarkStore::Add(const LineLandmark& landmark) {
   }
   chunks_.back()->landmarks[slot % kChunkSize] = landmark;
   chunks_.back()->landmarks[slot % kChunkSize].alive = true;
+  if (slot % 64 == 0) alive_bits_.push_back(0);
+  alive_bits_.back() |= uint64_t{1} << (slot % 64);
   ++num_slots_;
   ++num_alive_;
   Reindex(slot);
@@ -77,6 +87,7 @@ void LandmarkStore::Remove(uint32_t slot) {
   LineLandmark* landmark = Mutable(slot);
   if (!landmark->alive) return;
   landmark->alive = false;
+  alive_bits_[slot / 64] &= ~(uint64_t{1} << (slot % 64));
   --num_alive_;
   // Its grid entries stay; queries skip dead slots (slots are never reused).
 }
@@ -86,7 +97,7 @@ void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
   slots->clear();
   // A landmark sits in every cell its segment crosses, so a query meets most slots several
   // times: a stamp per slot (this thread's, as stores are read from several threads) keeps
-  // the first meeting only, before the landmark itself is read (a cache miss each).
+  // the first meeting only.
   thread_local std::vector<uint32_t> met_in_query;
   thread_local uint32_t query_number = 0;
   if (met_in_query.size() < num_slots_) met_in_query.resize(num_slots_, 0);
@@ -94,26 +105,34 @@ void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
     std::fill(met_in_query.begin(), met_in_query.end(), 0);
     query_number = 1;
   }
-  const auto add_cell = [&](const Cell& cell) {
-    for (uint32_t slot : cell) {
+  const CellIndex& index = *cells_;
+  // The slots of cells [c_first, c_last) of the index.
+  const auto add_cells = [&](size_t c_first, size_t c_last) {
+    for (uint32_t k = index.begins[c_first]; k < index.begins[c_last]; ++k) {
+      const uint32_t slot = index.slots[k];
       if (met_in_query[slot] == query_number) continue;
       met_in_query[slot] = query_number;
-      if (at(slot).alive) slots->push_back(slot);
+      if (IsAlive(slot)) slots->push_back(slot);
     }
+  };
+  const auto find = [&](CellKey key) {
+    return static_cast<size_t>(std::lower_bound(index.keys.begin(), index.keys.end(), key) -
+                               index.keys.begin());
   };
   if (a == b) {
     // A point (the filter's query, some 300 cells wide): per row of cells, the keys of a
-    // run of iy of one sign are consecutive and sorted, so one binary search per run and a
-    // walk replace a binary search per cell. The same cells as ForEachCell.
+    // run of iy of one sign are consecutive and sorted, so one binary search per run finds
+    // the run's cells, whose slots lie side by side. The same cells as ForEachCell.
     const int64_t reach = static_cast<int64_t>(std::ceil(margin / cell_size_));
     const int64_t cx = static_cast<int64_t>(std::floor(a.x() / cell_size_));
     const int64_t cy = static_cast<int64_t>(std::floor(a.y() / cell_size_));
     const auto walk = [&](int64_t ix, int64_t iy_first, int64_t iy_last) {
       if (iy_first > iy_last) return;
-      const CellKey first = Key(ix, iy_first), last = Key(ix, iy_last);
-      auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
-                                 [](const auto& cell, CellKey k) { return cell.first < k; });
-      for (; it != cells_.end() && it->first <= last; ++it) add_cell(*it->second);
+      const CellKey last = Key(ix, iy_last);
+      const size_t c_first = find(Key(ix, iy_first));
+      size_t c_last = c_first;
+      while (c_last < index.keys.size() && index.keys[c_last] <= last) ++c_last;
+      add_cells(c_first, c_last);
     };
     for (int64_t ix = cx - reach; ix <= cx + reach; ++ix) {
       walk(ix, cy - reach, std::min(cy + reach, int64_t{-1}));  // negative iy
@@ -121,9 +140,8 @@ void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
     }
   } else {
     ForEachCell(a, b, margin, [&](CellKey key) {
-      auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
-                                 [](const auto& cell, CellKey k) { return cell.first < k; });
-      if (it != cells_.end() && it->first == key) add_cell(*it->second);
+      const size_t c = find(key);
+      if (c < index.keys.size() && index.keys[c] == key) add_cells(c, c + 1);
     });
   }
   // Slot order (deterministic association); each slot is there once already.
@@ -134,7 +152,7 @@ std::vector<LineLandmark> LandmarkStore::AliveLandmarks() const {
   std::vector<LineLandmark> out;
   out.reserve(num_alive_);
   for (uint32_t slot = 0; slot < num_slots_; ++slot) {
-    if (at(slot).alive) out.push_back(at(slot));
+    if (IsAlive(slot)) out.push_back(at(slot));
   }
   return out;
 }

@@ -4,18 +4,20 @@
 // A particle's map of line landmarks, shared copy-on-write between particles.
 //
 // Landmarks live in fixed-size chunks held by shared pointers; a spatial grid over the
-// landmarks' segments (cells of `cell_size` m, each a shared list of slots) finds the
-// landmarks near a query segment. Copying a store copies two vectors of pointers (one per
-// chunk, one per occupied cell), never a landmark: that is what resampling does. A write
-// copies only the chunk (and the cells) it touches, and only when another store still
-// shares them. So after resampling, M particles with N landmarks hold about
-// N + (changed chunks) landmarks, not M * N.
+// landmarks' segments (cells of `cell_size` m) finds the landmarks near a query segment.
+// The grid is one sorted index of cells and their slots, shared too. Copying a store
+// copies a vector of pointers (one per chunk), a bit per slot and the index's pointer,
+// never a landmark: that is what resampling does. A write copies only the chunk it
+// touches, and the index only when it registers a landmark in a cell anew, each only when
+// another store still shares it. So after resampling, M particles with N landmarks hold
+// about N + (changed chunks) landmarks, not M * N; and as most updates only refine walls
+// already registered, particles of one lineage keep reading one index (one in the cache).
 //
 // Slots are never reused: a removed landmark stays as a dead slot, so a slot number is a
 // stable handle for the life of the store (ids are assigned by the caller).
 //
 // Thread-compatible: a store may be read by several threads while no thread writes to any
-// store sharing its chunks (the reference counts are atomic; the COW test is not).
+// store sharing its chunks or index (the reference counts are atomic; the COW test is not).
 
 #include <cstdint>
 #include <memory>
@@ -43,12 +45,16 @@ class LandmarkStore {
     return chunks_[slot / kChunkSize]->landmarks[slot % kChunkSize];
   }
   // Write access: copies the landmark's chunk first if another store shares it. After a
-  // change to the segment, call Reindex(slot). Precondition: slot < num_slots().
+  // change to the segment, call Reindex(slot); to remove it, Remove(slot) (not `alive`,
+  // which the store keeps). Precondition: slot < num_slots().
   LineLandmark* Mutable(uint32_t slot);
   // Registers the landmark's (possibly extended) segment in the grid cells it now covers.
   void Reindex(uint32_t slot);
   // Marks the landmark dead; it is skipped by queries and no longer counted.
   void Remove(uint32_t slot);
+
+  // Precondition: slot < num_slots().
+  bool IsAlive(uint32_t slot) const { return (alive_bits_[slot / 64] >> (slot % 64)) & 1U; }
 
   uint32_t num_slots() const { return num_slots_; }
   uint32_t num_alive() const { return num_alive_; }
@@ -64,15 +70,24 @@ class LandmarkStore {
 
   // For tests and memory accounting: whether this store and `other` share chunk `c`.
   bool SharesChunkWith(const LandmarkStore& other, size_t c) const;
+  // For tests: whether this store and `other` share one grid index.
+  bool SharesCellIndexWith(const LandmarkStore& other) const { return cells_ == other.cells_; }
   size_t num_chunks() const { return chunks_.size(); }
-  size_t num_cells() const { return cells_.size(); }
+  size_t num_cells() const { return cells_->keys.size(); }
 
  private:
   struct Chunk {
     LineLandmark landmarks[kChunkSize];
   };
-  using Cell = std::vector<uint32_t>;
   using CellKey = int64_t;
+  // The cells that hold a landmark, sorted by key; the slots registered in cell c are
+  // slots[begins[c] .. begins[c + 1]), so the cells of a run of keys (a row of the grid)
+  // have their slots side by side.
+  struct CellIndex {
+    std::vector<CellKey> keys;
+    std::vector<uint32_t> begins = {0};
+    std::vector<uint32_t> slots;
+  };
 
   // ix in the high half, iy in the low half. The shift is done unsigned: shifting a
   // negative signed value is undefined behaviour (UBSan); the bits are the same.
@@ -84,13 +99,16 @@ class LandmarkStore {
   // visited more than once).
   template <typename F>
   void ForEachCell(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin, F f) const;
-  // Adds `slot` to the cell (copying it first if shared); no-op when already there.
+  // Registers `slot` in the cell (copying the index first if shared); no-op when already
+  // there.
   void AddToCell(CellKey key, uint32_t slot);
 
   double cell_size_;
   std::vector<std::shared_ptr<Chunk>> chunks_;
-  // Sorted by key; binary searched.
-  std::vector<std::pair<CellKey, std::shared_ptr<Cell>>> cells_;
+  std::shared_ptr<CellIndex> cells_ = std::make_shared<CellIndex>();
+  // Bit `slot` is the landmark's `alive`: queries test it here, in a few words the store
+  // owns, instead of in the landmark, a cache miss away behind its chunk.
+  std::vector<uint64_t> alive_bits_;
   uint32_t num_slots_ = 0;
   uint32_t num_alive_ = 0;
 };

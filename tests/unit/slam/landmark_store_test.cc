@@ -64,6 +64,56 @@ TEST_F(LandmarkStoreTest, GridIndexChangesStayInTheirCopy) {
   EXPECT_TRUE(found.empty());
 }
 
+TEST_F(LandmarkStoreTest, ACopyKeepsSharingTheGridIndexUntilItRegistersALandmarkAnew) {
+  LandmarkStore copy = store_;
+  EXPECT_TRUE(copy.SharesCellIndexWith(store_));
+  // A wall refined within the cells it was registered in: nothing to register.
+  copy.Mutable(3)->line.rho = 30.01;
+  copy.Mutable(3)->last_point = {30.0, 1.5};
+  copy.Reindex(3);
+  EXPECT_TRUE(copy.SharesCellIndexWith(store_));
+  // Extended into the next cell (2 m cells): the copy gets an index of its own.
+  copy.Mutable(3)->last_point = {30.0, 2.5};
+  copy.Reindex(3);
+  EXPECT_FALSE(copy.SharesCellIndexWith(store_));
+  std::vector<uint32_t> found;
+  // Cells iy 1 to 3: the extension's cell and not the one the wall started in.
+  copy.Query({30.0, 5.0}, {30.0, 5.0}, 0.5, &found);
+  EXPECT_EQ(found, std::vector<uint32_t>{3});
+  store_.Query({30.0, 5.0}, {30.0, 5.0}, 0.5, &found);
+  EXPECT_TRUE(found.empty());
+  store_.Query({30.0, 0.5}, {30.0, 0.5}, 0.5, &found);
+  EXPECT_EQ(found, std::vector<uint32_t>{3});
+}
+
+TEST(LandmarkStoreRemovalTest, RemovalsAcrossWordsOfTheAliveBitsStayInTheirCopy) {
+  // 130 walls two or more 2 m cells apart along x (a query's reach of one cell finds one):
+  // the alive bits take three 64-bit words.
+  LandmarkStore store(2.0);
+  for (int i = 0; i < 130; ++i) store.Add(WallAtX(5.0 * i + 0.5, i));
+  LandmarkStore copy = store;
+  for (uint32_t slot : {0u, 63u, 64u, 129u}) copy.Remove(slot);
+  copy.Remove(64);  // twice: counted once
+  EXPECT_EQ(copy.num_alive(), 126u);
+  EXPECT_EQ(store.num_alive(), 130u);
+  std::vector<uint32_t> found;
+  for (uint32_t slot = 0; slot < 130; ++slot) {
+    const Eigen::Vector2d middle(5.0 * slot + 0.5, 0.5);
+    const bool removed = slot == 0 || slot == 63 || slot == 64 || slot == 129;
+    EXPECT_EQ(copy.IsAlive(slot), !removed) << slot;
+    EXPECT_EQ(copy.at(slot).alive, !removed) << slot;
+    EXPECT_TRUE(store.IsAlive(slot)) << slot;
+    copy.Query(middle, middle, 0.5, &found);
+    EXPECT_EQ(found, removed ? std::vector<uint32_t>{} : std::vector<uint32_t>{slot}) << slot;
+    store.Query(middle, middle, 0.5, &found);
+    EXPECT_EQ(found, std::vector<uint32_t>{slot}) << slot;
+  }
+  std::vector<LineLandmark> alive = copy.AliveLandmarks();
+  ASSERT_EQ(alive.size(), 126u);
+  EXPECT_EQ(alive.front().id, 1u);
+  EXPECT_EQ(alive.back().id, 128u);
+}
+
 TEST_F(LandmarkStoreTest, QueryFindsOnlyNearbyLiveLandmarks) {
   std::vector<uint32_t> found;
   store_.Query({100.0, 0.5}, {100.0, 0.5}, 3.0, &found);
