@@ -120,12 +120,12 @@ void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
                                index.keys.begin());
   };
   if (a == b) {
-    // A point (the filter's query, some 300 cells wide): per row of cells, the keys of a
-    // run of iy of one sign are consecutive and sorted, so one binary search per run finds
-    // the run's cells, whose slots lie side by side. The same cells as ForEachCell.
+    // A point (the filter's query): the cells the disk of radius `margin` touches, about
+    // 3/4 of the square of cells around it. Per row of cells, the keys of a run of iy of one
+    // sign are consecutive and sorted, so one binary search per run finds the run's cells,
+    // whose slots lie side by side.
     const int64_t reach = static_cast<int64_t>(std::ceil(margin / cell_size_));
     const int64_t cx = static_cast<int64_t>(std::floor(a.x() / cell_size_));
-    const int64_t cy = static_cast<int64_t>(std::floor(a.y() / cell_size_));
     const auto walk = [&](int64_t ix, int64_t iy_first, int64_t iy_last) {
       if (iy_first > iy_last) return;
       const CellKey last = Key(ix, iy_last);
@@ -135,8 +135,16 @@ void LandmarkStore::Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
       add_cells(c_first, c_last);
     };
     for (int64_t ix = cx - reach; ix <= cx + reach; ++ix) {
-      walk(ix, cy - reach, std::min(cy + reach, int64_t{-1}));  // negative iy
-      walk(ix, std::max(cy - reach, int64_t{0}), cy + reach);
+      // The row's cells within `margin` of the point: those its y span reaches within
+      // sqrt(margin^2 - dx^2) of the point, dx the point's distance from the row.
+      const double row_first = static_cast<double>(ix) * cell_size_;
+      const double dx = std::max({0.0, row_first - a.x(), a.x() - (row_first + cell_size_)});
+      if (dx > margin) continue;
+      const double half_height = std::sqrt(margin * margin - dx * dx);
+      const int64_t iy_first = static_cast<int64_t>(std::floor((a.y() - half_height) / cell_size_));
+      const int64_t iy_last = static_cast<int64_t>(std::floor((a.y() + half_height) / cell_size_));
+      walk(ix, iy_first, std::min(iy_last, int64_t{-1}));  // negative iy
+      walk(ix, std::max(iy_first, int64_t{0}), iy_last);
     }
   } else {
     ForEachCell(a, b, margin, [&](CellKey key) {

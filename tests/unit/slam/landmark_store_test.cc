@@ -77,10 +77,11 @@ TEST_F(LandmarkStoreTest, ACopyKeepsSharingTheGridIndexUntilItRegistersALandmark
   copy.Reindex(3);
   EXPECT_FALSE(copy.SharesCellIndexWith(store_));
   std::vector<uint32_t> found;
-  // Cells iy 1 to 3: the extension's cell and not the one the wall started in.
-  copy.Query({30.0, 5.0}, {30.0, 5.0}, 0.5, &found);
+  // Only cells of iy 1 (y from 2 to 4) touch the disk: the extension's, not the one the
+  // wall started in.
+  copy.Query({30.0, 3.0}, {30.0, 3.0}, 0.5, &found);
   EXPECT_EQ(found, std::vector<uint32_t>{3});
-  store_.Query({30.0, 5.0}, {30.0, 5.0}, 0.5, &found);
+  store_.Query({30.0, 3.0}, {30.0, 3.0}, 0.5, &found);
   EXPECT_TRUE(found.empty());
   store_.Query({30.0, 0.5}, {30.0, 0.5}, 0.5, &found);
   EXPECT_EQ(found, std::vector<uint32_t>{3});
@@ -154,6 +155,28 @@ TEST(LandmarkStorePointQueryTest, AWallAcrossManyCellsComesOnceFromEachStoreInTu
   }
 }
 
+TEST(LandmarkStorePointQueryTest, TakesTheCellsItsDiskTouchesNotTheCornersOfItsSquare) {
+  // Around (1, 1) with a radius of 8 m (a reach of 4 cells of 2 m): cell (4, 4) is in the
+  // square of cells but 9.9 m away at its nearest; cells (0, 4) and (4, 0), 7 m away, and
+  // (-3, 3), whose nearest corner (-4, 6) is 7.07 m away, touch the disk.
+  LandmarkStore store(2.0);
+  const auto wall_in_cell = [&store](int ix, int iy) {
+    LineLandmark landmark;
+    landmark.first_point = Eigen::Vector2d(2.0 * ix + 0.9, 2.0 * iy + 0.9);
+    landmark.last_point = Eigen::Vector2d(2.0 * ix + 1.1, 2.0 * iy + 0.9);
+    landmark.line = {std::abs(landmark.first_point.y()), kPi / 2};
+    return store.Add(landmark);
+  };
+  const uint32_t corner = wall_in_cell(4, 4), top = wall_in_cell(0, 4);
+  const uint32_t right = wall_in_cell(4, 0), left = wall_in_cell(-3, 3);
+  const uint32_t beyond_left = wall_in_cell(-4, 3);  // nearest corner (-6, 6): 8.6 m
+  std::vector<uint32_t> found;
+  store.Query({1.0, 1.0}, {1.0, 1.0}, 8.0, &found);
+  EXPECT_EQ(found, (std::vector<uint32_t>{top, right, left}));
+  store.Query({1.0, 1.0}, {1.0, 1.0}, 10.0, &found);  // the whole square now
+  EXPECT_EQ(found, (std::vector<uint32_t>{corner, top, right, left, beyond_left}));
+}
+
 TEST(LandmarkStorePointQueryTest, FindsEveryNearLandmarkInAllFourQuadrants) {
   // Short walls scattered around the origin, so that cells of negative and non-negative
   // index (keyed differently) are both queried, around points on either side of the axes.
@@ -176,20 +199,23 @@ TEST(LandmarkStorePointQueryTest, FindsEveryNearLandmarkInAllFourQuadrants) {
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d(-5.1, -7.9),
                                    Eigen::Vector2d(6.0, -1.0), Eigen::Vector2d(-1.0, 3.3)}) {
     store.Query(p, p, margin, &slots);
-    // Exactly the cells of the general path: a segment too short to leave p's cell.
+    // Within the square of cells of the general path (a segment too short to leave p's
+    // cell): the point query takes the cells its disk touches.
     store.Query(p, p + Eigen::Vector2d(1e-9, 0.0), margin, &by_segment);
-    EXPECT_EQ(slots, by_segment);
+    EXPECT_TRUE(std::includes(by_segment.begin(), by_segment.end(), slots.begin(), slots.end()));
+    EXPECT_LT(slots.size(), by_segment.size());
     EXPECT_TRUE(std::is_sorted(slots.begin(), slots.end()));
     EXPECT_EQ(std::adjacent_find(slots.begin(), slots.end()), slots.end());
     for (uint32_t slot = 0; slot < middles.size(); ++slot) {
       const double distance = (middles[slot] - p).norm();
       const bool found = std::binary_search(slots.begin(), slots.end(), slot);
-      // Every landmark within the margin, and none beyond the cells' reach.
+      // Every landmark within the margin, and none beyond the cells that touch the disk
+      // (a cell's diagonal, and half the wall's length, beyond it).
       if (distance < margin - 0.5) {
         EXPECT_TRUE(found) << slot << " at " << distance;
       }
-      if (distance > margin + 2.0 * 2.0 * std::sqrt(2.0)) {
-        EXPECT_FALSE(found) << slot;
+      if (distance > margin + 2.0 * std::sqrt(2.0) + 0.25) {
+        EXPECT_FALSE(found) << slot << " at " << distance;
       }
     }
   }
