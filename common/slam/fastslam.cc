@@ -189,11 +189,27 @@ void FastSlam::AddPriorFloors(Eigen::Matrix3d* cov) const {
   (*cov)(2, 2) += sth * sth;
 }
 
-FastSlam::LaserView::LaserView(const Pose2D& map_from_laser_in)
+FastSlam::LaserView::LaserView(const Pose2D& map_from_laser_in, const LaserScan* scan)
     : map_from_laser(map_from_laser_in),
       laser_from_map(map_from_laser_in.inverse()),
       cos_theta(std::cos(laser_from_map.theta)),
-      sin_theta(std::sin(laser_from_map.theta)) {}
+      sin_theta(std::sin(laser_from_map.theta)) {
+  // The bearings InView accepts: within the scan's beams (a beam's index rounds into the
+  // scan), or within 90 degrees without a scan. The cone reaches a whole beam beyond the
+  // scan's ends and 1e-6 rad more, far beyond any rounding of atan2 or of the test, so a
+  // sample it leaves out is one InView's own test would leave out.
+  double first = -kPi / 2.0, last = kPi / 2.0;
+  if (scan != nullptr && scan->angle_increment > 0.0 && !scan->ranges.empty()) {
+    first = scan->angle_min - scan->angle_increment;
+    last = scan->angle_min + static_cast<double>(scan->ranges.size()) * scan->angle_increment;
+  }
+  const double half_width = 0.5 * (last - first) + 1e-6;
+  if (half_width < kPi) {
+    center_cos = std::cos(0.5 * (first + last));
+    center_sin = std::sin(0.5 * (first + last));
+    half_width_cos = std::cos(half_width);
+  }
+}
 
 bool FastSlam::InView(const LineLandmark& landmark, const LaserView& view,
                       const LaserScan* scan) const {
@@ -230,6 +246,8 @@ bool FastSlam::InView(const LineLandmark& landmark, const LaserView& view,
                             laser_from_map.y + s * p.x() + c * p.y());
     const double r = q.norm();
     if (r > options_.view_range_m() || r < 1e-3) continue;
+    // Behind the laser: no atan2 needed to tell (most of a room's walls are partly there).
+    if (q.x() * view.center_cos + q.y() * view.center_sin < r * view.half_width_cos) continue;
     if (std::abs(normal.dot(p - map_from_laser.translation())) / r < kMinIncidenceCos) continue;
     const double bearing = std::atan2(q.y(), q.x());
     if (scan != nullptr && scan->angle_increment > 0.0 && !scan->ranges.empty()) {
@@ -401,7 +419,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
     }
     // Misses: landmarks that should have been seen and were not (PAPER.md 4: "unstable
     // features (seen too rarely while in view) are removed").
-    const LaserView view(pose * lines.robot_from_laser);
+    const LaserView view(pose * lines.robot_from_laser, scan);
     for (uint32_t slot : candidates_) {
       bool was_matched = false;
       for (const LineAssociation& a : associations_) was_matched |= a.slot == slot;

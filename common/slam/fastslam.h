@@ -156,13 +156,17 @@ class FastSlam {
                                  const std::vector<double>& log_floors, const LineScan& lines,
                                  const LaserScan* scan, double query_radius,
                                  const SharedOffsets& offsets, Particle* particle);
-  // The laser's pose both ways, with the inverse's rotation: worked out once per particle
-  // for all the landmarks InView tests.
+  // The laser's pose both ways, with the inverse's rotation, and the cone of bearings
+  // outside which no sample can count as seen: worked out once per particle for all the
+  // landmarks InView tests.
   struct LaserView {
-    explicit LaserView(const Pose2D& map_from_laser_in);
+    LaserView(const Pose2D& map_from_laser_in, const LaserScan* scan);
     Pose2D map_from_laser;
     Pose2D laser_from_map;
     double cos_theta, sin_theta;  // of laser_from_map
+    // A laser-frame point q at range r is outside the cone when q . (cos, sin)(center) is
+    // below r * half_width_cos; a cone of a whole turn or more has half_width_cos -2.
+    double center_cos = 1.0, center_sin = 0.0, half_width_cos = -2.0;
   };
   // Whether at least min_visible_length_m of a landmark's segment is in view of the laser
   // (within range, not edge-on, not occluded in `scan`).

@@ -303,6 +303,43 @@ TEST_F(FastSlamTest, AZeroMinimumVisibleLengthCountsAMissForEveryUnmatchedLandma
   EXPECT_EQ(west_misses(0.0), 1);
 }
 
+TEST_F(FastSlamTest, AWallCountsAsMissedOnlyWhereTheScanLooked) {
+  // The room mapped from the origin facing east; then one wall's line is left out while the
+  // scan of the room is given with fields of view of several widths. The west wall (behind,
+  // at bearing 180 degrees) is missed by a full turn only. The north wall is at bearings 34
+  // to 135 degrees: a 90-degree field (to 45 and a half beam) sees 1.9 m of it from x = 4
+  // to 5.9, enough (1 m); a 60-degree field none.
+  options_.set_view_range_m(8.0);
+  options_.set_min_visible_length_m(1.0);
+  options_.set_min_update_translation_m(0.0);
+  auto misses = [&](size_t left_out, double fov) {
+    auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
+    std::vector<Wall> seen = kRoom;
+    seen.erase(seen.begin() + static_cast<long>(left_out));
+    slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.0, 0.0));
+    const int beams = static_cast<int>(std::lround(RadToDeg(fov))) + 1;
+    const LaserScan scan = ScanWalls(kRoom, Pose2D(), Time::FromSeconds(1), beams, fov);
+    EXPECT_TRUE(slam->Update(SeeWalls(seen, Pose2D(), Time::FromSeconds(1)), &scan).fused);
+    const Wall& wall = kRoom[left_out];
+    for (const MapLandmark& m : slam->BestMap().landmarks) {
+      if ((m.first_point - wall.a).norm() + (m.last_point - wall.b).norm() < 0.2 ||
+          (m.first_point - wall.b).norm() + (m.last_point - wall.a).norm() < 0.2) {
+        return static_cast<int>(m.misses);
+      }
+    }
+    return -1;  // not found
+  };
+  constexpr size_t kNorth = 2, kWest = 3;
+  EXPECT_EQ(misses(kWest, 2.0 * kPi - DegToRad(1.0)), 1);
+  EXPECT_EQ(misses(kWest, kPi), 0);
+  EXPECT_EQ(misses(kWest, DegToRad(270.0)), 0);
+  EXPECT_EQ(misses(kNorth, DegToRad(90.0)), 1);
+  EXPECT_EQ(misses(kNorth, DegToRad(60.0)), 0);
+  EXPECT_EQ(misses(kNorth, kPi), 1);
+}
+
 TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {
   for (FastSlamOptions::Filter filter : {FastSlamOptions::MCL}) {
     for (bool line_proposal : {false, true}) {
