@@ -60,7 +60,9 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
     double cos_theta, sin_theta;  // of the landmark's line
     double first_t, last_t;       // its extent along the line (AlongLine)
   };
-  std::vector<Predicted> predicted(candidates.size());
+  // Scratch kept per thread: the filter calls this once per particle and scan.
+  thread_local std::vector<Predicted> predicted;
+  predicted.resize(candidates.size());
   const bool has_pose_term = !pose_covariance.isZero(0.0);
   for (size_t j = 0; j < candidates.size(); ++j) {
     const LineLandmark& landmark = store.at(candidates[j]);
@@ -78,7 +80,9 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
     p.last_t = AlongLine(p.cos_theta, p.sin_theta, landmark.last_point);
   }
   // Map-frame end points of the measured segments (for the overlap test).
-  std::vector<Eigen::Vector2d> first(n), last(n);
+  thread_local std::vector<Eigen::Vector2d> first, last;
+  first.resize(n);
+  last.resize(n);
   for (size_t i = 0; i < n; ++i) {
     first[i] = map_from_robot * measurements[i].first_point;
     last[i] = map_from_robot * measurements[i].last_point;
@@ -88,7 +92,8 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
     uint32_t i;
     uint32_t j;
   };
-  std::vector<Pair> pairs;
+  thread_local std::vector<Pair> pairs;
+  pairs.clear();
   for (size_t i = 0; i < n; ++i) {
     const LineMeasurement& z = measurements[i];
     double nearest = std::numeric_limits<double>::infinity();
@@ -123,7 +128,8 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
     if (a.i != b.i) return a.i < b.i;
     return a.j < b.j;
   });
-  std::vector<char> landmark_taken(candidates.size(), 0);
+  thread_local std::vector<char> landmark_taken;
+  landmark_taken.assign(candidates.size(), 0);
   for (const Pair& pair : pairs) {
     LineAssociation& a = (*result)[pair.i];
     if (a.slot >= 0 || landmark_taken[pair.j]) continue;

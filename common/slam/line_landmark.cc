@@ -19,10 +19,6 @@ Eigen::Matrix<double, 2, 3> PoseJacobian(const Line2D& map_line) {
   return PredictWithJacobians(map_line, Pose2D()).pose_jacobian;
 }
 
-Eigen::Vector2d MeasurementResidual(const LineMeasurement& z, const Line2D& predicted) {
-  return LineResidual(z.line, predicted);
-}
-
 double AlongLine(const Line2D& line, const Eigen::Vector2d& p) {
   return AlongLine(std::cos(line.theta), std::sin(line.theta), p);
 }

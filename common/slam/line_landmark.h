@@ -57,7 +57,10 @@ Eigen::Matrix2d LandmarkJacobian(const Line2D& map_line, const Pose2D& map_from_
 Eigen::Matrix<double, 2, 3> PoseJacobian(const Line2D& map_line);
 
 // Measurement residual `measured - predicted` under the flip equivalence.
-Eigen::Vector2d MeasurementResidual(const LineMeasurement& z, const Line2D& predicted);
+// Inline: the association takes it for every pair of measurement and candidate.
+inline Eigen::Vector2d MeasurementResidual(const LineMeasurement& z, const Line2D& predicted) {
+  return LineResidual(z.line, predicted);
+}
 
 // A measurement given in a child frame (laser) expressed in a parent frame (robot): the
 // line by TransformLine, its covariance by G R G^T with
