@@ -103,11 +103,12 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
       const Eigen::Matrix2d s = p.hph + z.covariance;
       // Mahalanobis2, with most pairs left before its division: a pair cannot matter when
       // d2 >= max(gate, nearest), and most are so far beyond that a test on d2 * det, with
-      // a margin far above its rounding, tells. Pairs near the bound get the exact test.
+      // a margin far above its rounding, tells. Pairs near the bound get the exact test; so
+      // does every pair when that bound is negative (the margin would lower it), hence 0.
       double det;
       const double quadratic = AdjugateQuadratic(nu, s, &det);
       if (!(det > 0.0)) continue;  // d2 infinite
-      if (quadratic > std::max(options.gate_chi2, nearest) * det * (1.0 + 1e-9)) continue;
+      if (quadratic > std::max({0.0, options.gate_chi2, nearest}) * det * (1.0 + 1e-9)) continue;
       const double d2 = quadratic / det;
       if (d2 >= options.gate_chi2 && d2 >= nearest) continue;  // cannot matter: skip overlap
       // SegmentsOverlap, with the landmark's sine and cosine computed once.

@@ -246,7 +246,8 @@ bool FastSlam::InView(const LineLandmark& landmark, const LaserView& view,
                             laser_from_map.y + s * p.x() + c * p.y());
     const double r = q.norm();
     if (r > options_.view_range_m() || r < 1e-3) continue;
-    // Behind the laser: no atan2 needed to tell (most of a room's walls are partly there).
+    // Outside the scan's cone of bearings (behind a 180-degree laser): no atan2 needed to
+    // tell, and most of a room's walls are partly there.
     if (q.x() * view.center_cos + q.y() * view.center_sin < r * view.half_width_cos) continue;
     if (std::abs(normal.dot(p - map_from_laser.translation())) / r < kMinIncidenceCos) continue;
     const double bearing = std::atan2(q.y(), q.x());
@@ -398,7 +399,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
   for (const LineAssociation& a : associations_) outcome.matched += a.slot >= 0 ? 1 : 0;
 
   if (slam_) {
-    // Copy on write: this particle's own store from here on (shares chunks and cells).
+    // Copy on write: this particle's own store from here on (shares chunks and the grid index).
     if (particle->map.use_count() > 1) {
       particle->map = std::make_shared<LandmarkStore>(*particle->map);
     }

@@ -60,8 +60,10 @@ class LandmarkStore {
   uint32_t num_alive() const { return num_alive_; }
 
   // Appends to `slots` (cleared first) every live landmark registered in a grid cell that
-  // the segment a-b, widened by `margin` (m), touches. Each slot appears once. A superset
-  // of the landmarks near the segment: callers test the geometry themselves.
+  // the segment a-b, widened by `margin` (m), touches; a point's is a disk. Each slot
+  // appears once. A landmark is registered in the cells of points half a cell apart along
+  // its segment, so one that only clips a cell's corner there can be left out; otherwise a
+  // superset of the landmarks near the segment: callers test the geometry themselves.
   void Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin,
              std::vector<uint32_t>* slots) const;
 

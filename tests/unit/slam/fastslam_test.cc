@@ -305,14 +305,17 @@ TEST_F(FastSlamTest, AZeroMinimumVisibleLengthCountsAMissForEveryUnmatchedLandma
 
 TEST_F(FastSlamTest, AWallCountsAsMissedOnlyWhereTheScanLooked) {
   // The room mapped from the origin facing east; then one wall's line is left out while the
-  // scan of the room is given with fields of view of several widths. The west wall (behind,
-  // at bearing 180 degrees) is missed by a full turn only. The north wall is at bearings 34
-  // to 135 degrees: a 90-degree field (to 45 and a half beam) sees 1.9 m of it from x = 4
-  // to 5.9, enough (1 m); a 60-degree field none.
+  // scan of the room is given with fields of view of several widths and centres. Centred
+  // ahead, the west wall (behind, at bearings 135 to 217 degrees) is missed by a full turn
+  // only. The north wall is at bearings 34 to 135 degrees: a 90-degree field (to 45 and a
+  // half beam) sees two of its twelve samples, at 36 and 40 degrees (1.7 m, enough: 1 m); a
+  // 60-degree field none. Fields centred elsewhere: 105 to 195 degrees, across pi, sees the
+  // west wall up to 180 (the beams' bearings beyond pi are never looked up); 15 to 105 does
+  // not; 45 to 135 sees the north wall.
   options_.set_view_range_m(8.0);
   options_.set_min_visible_length_m(1.0);
   options_.set_min_update_translation_m(0.0);
-  auto misses = [&](size_t left_out, double fov) {
+  auto misses = [&](size_t left_out, double fov, double centre = 0.0) {
     auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
     slam->Initialize(Time::FromSeconds(0), Pose2D());
     slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0)));
@@ -320,7 +323,9 @@ TEST_F(FastSlamTest, AWallCountsAsMissedOnlyWhereTheScanLooked) {
     seen.erase(seen.begin() + static_cast<long>(left_out));
     slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.0, 0.0));
     const int beams = static_cast<int>(std::lround(RadToDeg(fov))) + 1;
-    const LaserScan scan = ScanWalls(kRoom, Pose2D(), Time::FromSeconds(1), beams, fov);
+    // Taken facing `centre`, then given to the laser facing east: the same beams.
+    LaserScan scan = ScanWalls(kRoom, Pose2D(0.0, 0.0, centre), Time::FromSeconds(1), beams, fov);
+    scan.angle_min += centre;
     EXPECT_TRUE(slam->Update(SeeWalls(seen, Pose2D(), Time::FromSeconds(1)), &scan).fused);
     const Wall& wall = kRoom[left_out];
     for (const MapLandmark& m : slam->BestMap().landmarks) {
@@ -338,6 +343,9 @@ TEST_F(FastSlamTest, AWallCountsAsMissedOnlyWhereTheScanLooked) {
   EXPECT_EQ(misses(kNorth, DegToRad(90.0)), 1);
   EXPECT_EQ(misses(kNorth, DegToRad(60.0)), 0);
   EXPECT_EQ(misses(kNorth, kPi), 1);
+  EXPECT_EQ(misses(kWest, DegToRad(90.0), DegToRad(150.0)), 1);
+  EXPECT_EQ(misses(kWest, DegToRad(90.0), DegToRad(60.0)), 0);
+  EXPECT_EQ(misses(kNorth, DegToRad(90.0), DegToRad(90.0)), 1);
 }
 
 TEST_F(FastSlamTest, ParticleAtTheTruePoseOutweighsADisplacedOne) {

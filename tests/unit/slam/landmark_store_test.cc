@@ -173,7 +173,7 @@ TEST(LandmarkStorePointQueryTest, TakesTheCellsItsDiskTouchesNotTheCornersOfItsS
   std::vector<uint32_t> found;
   store.Query({1.0, 1.0}, {1.0, 1.0}, 8.0, &found);
   EXPECT_EQ(found, (std::vector<uint32_t>{top, right, left}));
-  store.Query({1.0, 1.0}, {1.0, 1.0}, 10.0, &found);  // the whole square now
+  store.Query({1.0, 1.0}, {1.0, 1.0}, 10.0, &found);  // a disk that reaches all five
   EXPECT_EQ(found, (std::vector<uint32_t>{corner, top, right, left, beyond_left}));
 }
 
