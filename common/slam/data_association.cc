@@ -47,10 +47,7 @@ void AssociateLines(const std::vector<LineMeasurement>& measurements,
                     const LandmarkStore& store, const std::vector<uint32_t>& candidates,
                     const AssociationOptions& options, std::vector<LineAssociation>* result) {
   const size_t n = measurements.size();
-  result->assign(n, LineAssociation());
-  for (LineAssociation& a : *result) {
-    a.nearest_mahalanobis2 = std::numeric_limits<double>::infinity();
-  }
+  result->assign(n, LineAssociation());  // nearest_mahalanobis2 set per measurement below
   // Per candidate: the predicted line and its part of the innovation covariance.
   struct Predicted {
     Line2D line;

@@ -189,8 +189,11 @@ void FastSlam::AddPriorFloors(Eigen::Matrix3d* cov) const {
   (*cov)(2, 2) += sth * sth;
 }
 
-FastSlam::LaserView::LaserView(const Pose2D& map_from_laser_in, const LaserScan* scan)
-    : map_from_laser(map_from_laser_in),
+FastSlam::LaserView::LaserView(const Pose2D& map_from_laser_in, const LaserScan* scan_in)
+    : scan(scan_in != nullptr && scan_in->angle_increment > 0.0 && !scan_in->ranges.empty()
+               ? scan_in
+               : nullptr),
+      map_from_laser(map_from_laser_in),
       laser_from_map(map_from_laser_in.inverse()),
       cos_theta(std::cos(laser_from_map.theta)),
       sin_theta(std::sin(laser_from_map.theta)) {
@@ -199,7 +202,7 @@ FastSlam::LaserView::LaserView(const Pose2D& map_from_laser_in, const LaserScan*
   // scan's ends and 1e-6 rad more, far beyond any rounding of atan2 or of the test, so a
   // sample it leaves out is one InView's own test would leave out.
   double first = -kPi / 2.0, last = kPi / 2.0;
-  if (scan != nullptr && scan->angle_increment > 0.0 && !scan->ranges.empty()) {
+  if (scan != nullptr) {
     first = scan->angle_min - scan->angle_increment;
     last = scan->angle_min + static_cast<double>(scan->ranges.size()) * scan->angle_increment;
   }
@@ -211,9 +214,9 @@ FastSlam::LaserView::LaserView(const Pose2D& map_from_laser_in, const LaserScan*
   }
 }
 
-bool FastSlam::InView(const LineLandmark& landmark, const LaserView& view,
-                      const LaserScan* scan) const {
+bool FastSlam::InView(const LineLandmark& landmark, const LaserView& view) const {
   const Pose2D& map_from_laser = view.map_from_laser;
+  const LaserScan* scan = view.scan;
   constexpr int kSamples = 12;
   // Walls seen this close to edge-on give no line.
   static const double kMinIncidenceCos = std::cos(DegToRad(75.0));
@@ -251,7 +254,7 @@ bool FastSlam::InView(const LineLandmark& landmark, const LaserView& view,
     if (q.x() * view.center_cos + q.y() * view.center_sin < r * view.half_width_cos) continue;
     if (std::abs(normal.dot(p - map_from_laser.translation())) / r < kMinIncidenceCos) continue;
     const double bearing = std::atan2(q.y(), q.x());
-    if (scan != nullptr && scan->angle_increment > 0.0 && !scan->ranges.empty()) {
+    if (scan != nullptr) {
       const long i = std::lround((bearing - scan->angle_min) / scan->angle_increment);
       if (i < 0 || i >= static_cast<long>(scan->ranges.size())) continue;
       const double range = scan->ranges[i];
@@ -399,7 +402,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
   for (const LineAssociation& a : associations_) outcome.matched += a.slot >= 0 ? 1 : 0;
 
   if (slam_) {
-    // Copy on write: this particle's own store from here on (shares chunks and the grid index).
+    // Copy on write: this particle's own store from here on (shares chunks and grid index).
     if (particle->map.use_count() > 1) {
       particle->map = std::make_shared<LandmarkStore>(*particle->map);
     }
@@ -426,7 +429,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(
       for (const LineAssociation& a : associations_) was_matched |= a.slot == slot;
       if (was_matched) continue;
       const LineLandmark& landmark = own_map.at(slot);
-      if (!InView(landmark, view, scan)) continue;
+      if (!InView(landmark, view)) continue;
       // Negative information: a wall this particle's map puts in view that no line matched
       // speaks against the particle's pose, in proportion to how sure the map is of it.
       outcome.log_weight += options_.missed_landmark_log_weight() *

@@ -156,11 +156,14 @@ class FastSlam {
                                  const std::vector<double>& log_floors, const LineScan& lines,
                                  const LaserScan* scan, double query_radius,
                                  const SharedOffsets& offsets, Particle* particle);
-  // The laser's pose both ways, with the inverse's rotation, and the cone of bearings
-  // outside which no sample can count as seen: worked out once per particle for all the
-  // landmarks InView tests.
+  // The laser's pose both ways, with the inverse's rotation, its scan, and the cone of
+  // bearings outside which no sample can count as seen: worked out once per particle for
+  // all the landmarks InView tests.
   struct LaserView {
-    LaserView(const Pose2D& map_from_laser_in, const LaserScan* scan);
+    LaserView(const Pose2D& map_from_laser_in, const LaserScan* scan_in);
+    // The scan to look beams up in; null when there is none or it gives no bearings (then
+    // the view is the 180 degrees ahead).
+    const LaserScan* scan = nullptr;
     Pose2D map_from_laser;
     Pose2D laser_from_map;
     double cos_theta, sin_theta;  // of laser_from_map
@@ -169,8 +172,8 @@ class FastSlam {
     double center_cos = 1.0, center_sin = 0.0, half_width_cos = -2.0;
   };
   // Whether at least min_visible_length_m of a landmark's segment is in view of the laser
-  // (within range, not edge-on, not occluded in `scan`).
-  bool InView(const LineLandmark& landmark, const LaserView& view, const LaserScan* scan) const;
+  // (within range, not edge-on, not occluded in the view's scan).
+  bool InView(const LineLandmark& landmark, const LaserView& view) const;
   Eigen::Matrix3d PriorCovariance(const Pose2D& pose_at_update) const;
   // Adds the floors of the motion prior (min_prior_sigma_*) to a covariance of (x, y, theta).
   void AddPriorFloors(Eigen::Matrix3d* cov) const;
