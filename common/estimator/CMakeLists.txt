@@ -3,3 +3,6 @@ mrslam_add_library(estimator
   PROTOS estimator_options.proto estimator_checkpoint.proto
   DEPS mrslam::slam mrslam::fusion mrslam::motion mrslam::lines mrslam::map mrslam::sensor
     mrslam::config)
+# Reading the estimator's options from files: kept apart from the pure estimator.
+mrslam_add_library(estimator_config SOURCES estimator_config.h estimator_config.cc
+  DEPS mrslam::estimator mrslam::config)

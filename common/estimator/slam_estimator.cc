@@ -1,14 +1,42 @@
 #include "common/estimator/slam_estimator.h"
 
+#include <sstream>
+
 #include "common/config/options_loader.h"
 #include "common/geometry/angle.h"
 
 namespace mrslam {
 
+namespace {
+
+// Raw scans kept for lines still to come: many laser periods of extraction delay or of
+// the scheduler's wait (a scan whose lines never come is dropped from the front).
+constexpr size_t kMaxKeptScans = 32;
+
+std::string StampText(Time t) {
+  std::ostringstream os;
+  os << t;
+  return os.str();
+}
+
+bool CarriesSpeeds(const OdometrySample& odometry) {
+  return (odometry.wheel_speeds && odometry.wheel_speeds->allFinite()) ||
+         (odometry.velocity && odometry.velocity->allFinite());
+}
+
+}  // namespace
+
 std::unique_ptr<SlamEstimator> SlamEstimator::Create(const EstimatorOptions& options,
                                                      const LineMap* known_map, Status* status) {
   *status = CheckOptions(options);
   if (!status->ok()) return nullptr;
+  if (options.scan_wait_s() >= options.scheduler().max_lag_s() && options.scan_wait_s() > 0) {
+    *status = Status::Error("scan_wait_s (" + std::to_string(options.scan_wait_s()) +
+                            ") must be below scheduler.max_lag_s (" +
+                            std::to_string(options.scheduler().max_lag_s()) +
+                            "): lines that waited that long for their scan would be late");
+    return nullptr;
+  }
   std::unique_ptr<SlamEstimator> e(new SlamEstimator(options));
   e->filter_ = slam::FastSlam::Create(options.fastslam(), known_map, status);
   if (!e->filter_) return nullptr;
@@ -23,6 +51,10 @@ std::unique_ptr<SlamEstimator> SlamEstimator::Create(const EstimatorOptions& opt
   e->odometry_stream_ = *odometry;
   e->gyro_stream_ = *gyro;
   e->lines_stream_ = *lines;
+  if (options.odometry_input() != EstimatorOptions::AUTO) {
+    *status = e->UseIncrements(options.odometry_input() == EstimatorOptions::INCREMENTS);
+    if (!status->ok()) return nullptr;
+  }
   *status = Status::Ok();
   return e;
 }
@@ -32,18 +64,75 @@ SlamEstimator::SlamEstimator(const EstimatorOptions& options)
       odometry_velocity_(options.odometry_velocity(), options.fastslam().motion().wheelbase_m()),
       extractor_(options.extraction()) {}
 
+Status SlamEstimator::UseIncrements(bool increments) {
+  increments_ = increments;
+  if (!increments) return Status::Ok();
+  // Each velocity stamped at the start of its interval and held by a ZOH applies the exact
+  // arc between the two poses over that interval.
+  OdometryVelocityOptions velocity = options_.odometry_velocity();
+  velocity.set_increment_stamp(OdometryVelocityOptions::START);
+  velocity.set_max_interval_s(options_.increments_max_interval_s());
+  odometry_velocity_ = OdometryVelocity(velocity, options_.fastslam().motion().wheelbase_m());
+  HoldOptions zoh = options_.scheduler().input_hold();
+  zoh.set_primitive(HoldOptions::ZOH);
+  zoh.set_order(0);
+  zoh.set_max_horizon_s(options_.increments_max_interval_s());
+  // An interval's motion is known at its end: the lag covers the longest interval taken,
+  // so that live (the data clock advancing meanwhile) the filter is not predicted past an
+  // interval's start before its arc came, and makes the same calls as offline.
+  scheduler_->RaiseMaxLag(Duration::Seconds(options_.increments_max_interval_s()));
+  return scheduler_->SetInputHold(odometry_stream_, zoh);
+}
+
 Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
   if (!first_odometry_pose_ && odometry.odom_from_robot) {
     first_odometry_pose_ = odometry.odom_from_robot;
   }
+  if (!increments_) {
+    // AUTO settles at the first sample that says how the robot moved: its speeds, or the
+    // increment from the pose before it (an encoder's first sample often has a pose only).
+    const bool speeds = CarriesSpeeds(odometry);
+    if (!speeds && !odometry.odom_from_robot) {
+      ++refused_odometry_;
+      return Status::Error("odometry sample has no usable field");
+    }
+    if (!speeds && !first_pose_sample_) {
+      first_pose_sample_ = odometry;
+      newest_odometry_stamp_ = odometry.stamp;
+      ++refused_odometry_;
+      return Status::Error("first odometry pose: no increment yet");
+    }
+    const Status set = UseIncrements(!speeds);
+    if (!set.ok()) return set;
+    // The pose that the first increment starts from.
+    if (first_pose_sample_) (void)odometry_velocity_.Add(*first_pose_sample_);
+  }
+  OdometrySample sample = odometry;
+  if (*increments_) {
+    if (!odometry.odom_from_robot) {
+      ++refused_odometry_;
+      return Status::Error("odometry sample at " + StampText(odometry.stamp) +
+                           " has no pose: odometry_input INCREMENTS needs one");
+    }
+    sample.wheel_speeds.reset();  // the increment of the poses, not the speeds
+    sample.velocity.reset();
+  }
   Status why;
-  const std::optional<VelocitySample> v = odometry_velocity_.Add(odometry, &why);
+  const std::optional<VelocitySample> v = odometry_velocity_.Add(sample, &why);
   if (!v) {
     // The first pose-only sample is not a refusal: it is the start of the differences.
-    if (!why.ok()) ++refused_odometry_;
+    if (!why.ok()) {
+      ++refused_odometry_;
+    } else {
+      newest_odometry_stamp_ = odometry.stamp;
+    }
     return why;
   }
-  return scheduler_->AddInput(odometry_stream_, v->stamp, odometry.seq, v->v_w);
+  const Status added = scheduler_->AddInput(odometry_stream_, v->stamp, odometry.seq, v->v_w);
+  if (added.ok() && (!newest_odometry_stamp_ || odometry.stamp > *newest_odometry_stamp_)) {
+    newest_odometry_stamp_ = odometry.stamp;
+  }
+  return added;
 }
 
 Status SlamEstimator::AddGyro(const YawRateSample& gyro) {
@@ -52,21 +141,60 @@ Status SlamEstimator::AddGyro(const YawRateSample& gyro) {
   return scheduler_->AddInput(gyro_stream_, gyro.stamp, gyro.seq, rate);
 }
 
-Status SlamEstimator::AddLines(LineScan lines, const LaserScan* scan) {
-  // Queued first: the measurement may be fused (ON_ARRIVAL) inside AddMeasurement.
-  if (scan) scans_awaiting_fusion_.push_back(*scan);
-  Status status = scheduler_->AddMeasurement(lines_stream_, std::move(lines));
-  if (!status.ok() && scan) scans_awaiting_fusion_.pop_back();
-  return status;
+Status SlamEstimator::AddLaserScan(LaserScan scan) {
+  if (!scans_.empty() && scan.stamp <= scans_.back().stamp) {
+    return Status::Error("scan at " + StampText(scan.stamp) +
+                         " is not newer than the previous one: not kept");
+  }
+  ++scans_added_;
+  scans_.push_back(std::move(scan));
+  if (scans_.size() > kMaxKeptScans) scans_.pop_front();
+  // Lines waiting for a scan: theirs has come, or a newer one and theirs was lost.
+  if (waiting_lines_ && scans_.back().stamp >= waiting_lines_->stamp) ReleaseWaitingLines();
+  return Status::Ok();
+}
+
+Status SlamEstimator::AddLines(LineScan lines) {
+  if (waiting_lines_) ReleaseWaitingLines();  // newer lines came: their scan was lost
+  const bool scan_may_come =
+      scans_added_ > 0 && (scans_.empty() || scans_.back().stamp < lines.stamp);
+  if (scan_may_come && options_.scan_wait_s() > 0) {
+    ++join_stats_.waited;
+    waiting_lines_ = std::move(lines);
+    return Status::Ok();
+  }
+  return AdmitLines(std::move(lines));
+}
+
+Status SlamEstimator::AdmitLines(LineScan lines) {
+  return scheduler_->AddMeasurement(lines_stream_, std::move(lines));
+}
+
+void SlamEstimator::ReleaseWaitingLines() {
+  LineScan lines = std::move(*waiting_lines_);
+  waiting_lines_.reset();
+  (void)AdmitLines(std::move(lines));  // a refusal is in the scheduler's stats
 }
 
 Status SlamEstimator::AddScan(const LaserScan& scan) {
+  const Status kept = AddLaserScan(scan);
+  if (!kept.ok()) return kept;
   extractor_.Extract(scan, &extracted_);
-  return AddLines(extracted_, &scan);
+  return AddLines(extracted_);
 }
 
-void SlamEstimator::AdvanceTo(Time now) { scheduler_->AdvanceTo(now); }
-void SlamEstimator::Flush() { scheduler_->Flush(); }
+void SlamEstimator::AdvanceTo(Time now) {
+  if (waiting_lines_ &&
+      now - waiting_lines_->stamp > Duration::Seconds(options_.scan_wait_s())) {
+    ReleaseWaitingLines();
+  }
+  scheduler_->AdvanceTo(now);
+}
+
+void SlamEstimator::Flush() {
+  if (waiting_lines_) ReleaseWaitingLines();
+  scheduler_->Flush();
+}
 
 void SlamEstimator::EnsureInitialized(Time stamp) {
   if (filter_->initialized()) return;
@@ -90,9 +218,10 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
     v_w = odometry.value.head<2>();
     // Between two samples on time every hold extrapolates a little: that is the normal
     // state. "Extrapolating" means the odometry is late, older than odometry_late_s.
-    const Hold& hold = scheduler_->hold(odometry_stream_);
-    const bool late =
-        !hold.empty() && to - hold.newest_stamp() > Duration::Seconds(options_.odometry_late_s());
+    // The newest sample's own stamp: a velocity from increments is stamped earlier, at the
+    // middle or the start of its interval.
+    const bool late = newest_odometry_stamp_ &&
+                      to - *newest_odometry_stamp_ > Duration::Seconds(options_.odometry_late_s());
     status_ = late ? EstimatorStatus::kExtrapolating : EstimatorStatus::kOk;
     if (options_.use_gyro() &&
         (gyro.status == HoldStatus::kFresh || gyro.status == HoldStatus::kExtrapolated)) {
@@ -109,10 +238,11 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
 
 void SlamEstimator::Update(int /*stream*/, const LineScan& scan) {
   EnsureInitialized(scan.stamp);
-  // The raw scan of these lines, if AddLines was given it (scans are fused in order).
-  const LaserScan* raw = FindScanOfLines(&scans_awaiting_fusion_, scan);
+  // The raw scan of these lines, if it came (scans and lines are fused in stamp order).
+  const LaserScan* raw = FindScanOfLines(&scans_, scan);
+  ++(raw ? join_stats_.with_scan : join_stats_.without_scan);
   const slam::UpdateResult result = filter_->Update(scan, raw);
-  if (raw) scans_awaiting_fusion_.pop_front();
+  if (raw) scans_.pop_front();
   if (on_update_) on_update_(scan, result);
   Emit(PoseKind::kUpdated);
 }

@@ -9,6 +9,10 @@
 //   gyro ─────────────────────────▶ rate ──┼─▶ MultirateScheduler ──▶ FastSlam
 //   lines (or scans → LineExtractor) ──────┘     (holds, Ts, order)    (1.0, 2.0, MCL)
 //
+// Live and offline differ only in where the lines come from: the line extractor service
+// (AddLaserScan and AddLines, joined here by stamp and seq) or this class's own extractor
+// (AddScan).
+//
 // Every prediction step (at least every Ts of data time) and every update produces a
 // PoseEstimate through the callback: kPredicted or kUpdated, with the status telling
 // whether the odometry is fresh, extrapolated by its hold, or past the hold's horizon
@@ -37,6 +41,13 @@ class SlamEstimator : private MultirateFilter {
   using PoseCallback = std::function<void(const PoseEstimate&)>;
   using UpdateCallback = std::function<void(const LineScan&, const slam::UpdateResult&)>;
 
+  // How each line scan met its raw scan (the join of AddLaserScan and AddLines).
+  struct JoinStats {
+    uint64_t with_scan = 0;     // fused with the scan they were extracted from
+    uint64_t without_scan = 0;  // fused without: no scan came, or it came too late
+    uint64_t waited = 0;        // came before their scan and waited for it (data time)
+  };
+
   // `known_map` is required for MCL; for FastSLAM it is the map to start from (a resumed
   // run), or nullptr. nullptr with `status` set when the options are invalid.
   static std::unique_ptr<SlamEstimator> Create(const EstimatorOptions& options,
@@ -47,13 +58,23 @@ class SlamEstimator : private MultirateFilter {
 
   // Samples, in any interleaving within the scheduler's lag window. A refused sample
   // (late, duplicate, not finite, no usable field) returns why and changes nothing.
+  // The first odometry sample that tells a motion (its speeds, or an increment from the
+  // pose before it) settles EstimatorOptions.odometry_input AUTO.
   Status AddOdometry(const OdometrySample& odometry);
   Status AddGyro(const YawRateSample& gyro);
-  // `scan`, when given, is the raw scan the lines come from: kept until they are fused, its
-  // beams tell which landmarks were occluded (the miss count, FastSlam::Update). Without
-  // it every landmark in range and in front counts as in view.
-  Status AddLines(LineScan lines, const LaserScan* scan = nullptr);
-  // Extracts the lines of `scan` (EstimatorOptions.extraction) and adds them with it.
+  // A raw laser scan whose lines come by AddLines (live: mrslam/scan, the lines from the
+  // line extractor). Kept until its lines are fused: its beams tell which landmarks were
+  // occluded (the miss count, FastSlam::Update). A scan not newer than the previous one
+  // is refused.
+  Status AddLaserScan(LaserScan scan);
+  // Lines of a scan. Once raw scans come (AddLaserScan), lines whose scan has not come
+  // yet wait for it in data time (EstimatorOptions.scan_wait_s): this is the one place a
+  // scan and its lines are joined, by stamp and seq. Without raw scans every landmark in
+  // range and in front counts as in view. The Status is that of the lines' admission
+  // now; lines that waited are admitted later (a refusal then is counted in the
+  // scheduler's stats).
+  Status AddLines(LineScan lines);
+  // Offline: the scan, and the lines EstimatorOptions.extraction extracts from it.
   Status AddScan(const LaserScan& scan);
   // Data time has reached `now` (mrslam/clock, or the system clock live).
   void AdvanceTo(Time now);
@@ -64,6 +85,10 @@ class SlamEstimator : private MultirateFilter {
   const MultirateScheduler& scheduler() const { return *scheduler_; }
   EstimatorStatus status() const { return status_; }
   uint64_t refused_odometry() const { return refused_odometry_; }
+  const JoinStats& join_stats() const { return join_stats_; }
+  // Whether the odometry is applied as pose increments (odometry_input INCREMENTS, or
+  // AUTO with pose-only samples); nullopt while AUTO has seen no odometry sample.
+  std::optional<bool> odometry_as_increments() const { return increments_; }
 
  private:
   SlamEstimator(const EstimatorOptions& options);
@@ -72,11 +97,18 @@ class SlamEstimator : private MultirateFilter {
   void Update(int stream, const LineScan& scan) override;
   void EnsureInitialized(Time stamp);
   void Emit(PoseKind kind);
+  Status UseIncrements(bool increments);
+  Status AdmitLines(LineScan lines);
+  // Admits the lines waiting for their scan, if any.
+  void ReleaseWaitingLines();
 
   EstimatorOptions options_;
   std::unique_ptr<slam::FastSlam> filter_;
   std::optional<MultirateScheduler> scheduler_;
   OdometryVelocity odometry_velocity_;
+  std::optional<bool> increments_;
+  std::optional<OdometrySample> first_pose_sample_;  // AUTO: a pose-only first sample
+  std::optional<Time> newest_odometry_stamp_;  // of the newest sample taken
   LineExtractor extractor_;
   LineScan extracted_;
   int odometry_stream_ = -1;
@@ -88,7 +120,11 @@ class SlamEstimator : private MultirateFilter {
   uint64_t pose_seq_ = 0;
   uint64_t refused_odometry_ = 0;
   std::optional<Pose2D> first_odometry_pose_;
-  std::deque<LaserScan> scans_awaiting_fusion_;  // given with their lines, oldest first
+  // Raw scans (AddLaserScan), oldest first, until their lines are fused.
+  std::deque<LaserScan> scans_;
+  uint64_t scans_added_ = 0;
+  std::optional<LineScan> waiting_lines_;  // lines that came before their scan
+  JoinStats join_stats_;
 };
 
 // Whether `lines` were extracted from `scan` (same stamp, and the scan's seq).

@@ -89,6 +89,27 @@ std::optional<int> MultirateScheduler::AddMeasurementStream(const std::string& n
   return static_cast<int>(streams_.size()) - 1;
 }
 
+Status MultirateScheduler::SetInputHold(int stream, const HoldOptions& hold) {
+  if (stream < 0 || stream >= static_cast<int>(streams_.size()) || !streams_[stream].is_input) {
+    return Status::Error("SetInputHold: " + std::to_string(stream) + " is not an input stream id");
+  }
+  const StreamStats& s = stats_.streams[stream];
+  if (s.accepted + s.late_held + s.rejected + s.late + s.duplicates > 0) {
+    return Status::Error("input stream \"" + s.name + "\": its hold is set before its first sample");
+  }
+  HoldOptions options = hold;
+  if (single_rate_) options.set_primitive(HoldOptions::ZOH);
+  Status made;
+  std::optional<Hold> h = MakeHold(options, streams_[stream].dimension, &made);
+  if (!h) return Status::Error("input stream \"" + s.name + "\": " + made.message());
+  holds_[streams_[stream].input_index] = std::move(*h);
+  return Status::Ok();
+}
+
+void MultirateScheduler::RaiseMaxLag(Duration lag) {
+  if (lag > max_lag_) max_lag_ = lag;
+}
+
 const Hold& MultirateScheduler::hold(int stream) const {
   MRSLAM_CHECK(stream >= 0 && stream < static_cast<int>(streams_.size()));
   MRSLAM_CHECK(streams_[stream].is_input);

@@ -89,6 +89,14 @@ class MultirateScheduler {
   std::optional<int> AddInputStream(const std::string& name, int dimension, Status* status,
                                     const HoldOptions* hold = nullptr);
   std::optional<int> AddMeasurementStream(const std::string& name, Status* status);
+  // Replaces the hold of input stream `stream` before its first sample (an estimator
+  // that decides how to treat an input by what its first sample carries). An error when
+  // the stream is not an input, has had a sample, or the options are invalid.
+  Status SetInputHold(int stream, const HoldOptions& hold);
+  // Raises max_lag_s (never lowers it): for an input whose samples are known only some
+  // time after their stamp (a pose increment, at the end of its interval).
+  void RaiseMaxLag(Duration lag);
+  Duration max_lag() const { return max_lag_; }
 
   // Queue one sample and dispatch whatever is released. The Status says why a sample was
   // not taken (late, duplicate, unknown stream, wrong kind or dimension, not finite).

@@ -19,5 +19,5 @@ mrslam_add_library(carmen SOURCES carmen_reader.h carmen_reader.cc
 
 # --- lead: a whole log's sensor inputs, from CARMEN or a recording ---
 mrslam_add_library(sensor_log SOURCES sensor_log.h sensor_log.cc
-  DEPS mrslam::sensor mrslam::status PRIVATE_DEPS mrslam::carmen mrslam::recording)
+  DEPS mrslam::sensor mrslam::status mrslam::carmen PRIVATE_DEPS mrslam::recording)
 # --- end lead ---

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <variant>
 
-#include "common/io/carmen_reader.h"
 #include "common/io/recording.h"
 
 namespace mrslam {
@@ -31,6 +30,7 @@ Status LoadRecording(const std::string& path, SensorLog* log, std::ostream* summ
   std::stable_sort(log->odometry.begin(), log->odometry.end(), by_stamp);
   std::stable_sort(log->gyro.begin(), log->gyro.end(), by_stamp);
   std::stable_sort(log->scans.begin(), log->scans.end(), by_stamp);
+  log->odometry_source = "the recording's odometry samples";
   if (summary != nullptr) {
     *summary << path << ": " << log->odometry.size() << " odometry, " << log->gyro.size()
              << " gyro, " << log->scans.size() << " scans";
@@ -40,25 +40,71 @@ Status LoadRecording(const std::string& path, SensorLog* log, std::ostream* summ
   return Status::Ok();
 }
 
+std::vector<OdometrySample> LaserLineOdometry(const CarmenLog& carmen) {
+  std::vector<OdometrySample> odometry(carmen.scans.size());
+  for (size_t i = 0; i < carmen.scans.size(); ++i) {
+    odometry[i].stamp = carmen.scans[i].stamp;
+    odometry[i].seq = i;
+    odometry[i].odom_from_robot = carmen.scan_odometry[i];
+  }
+  return odometry;
+}
+
+Status LoadCarmen(const std::string& path, const SensorLogOptions& options, SensorLog* log,
+                  std::ostream* summary) {
+  CarmenLog carmen;
+  Status status = ReadCarmenLog(path, options.carmen, &carmen);
+  if (!status.ok()) return status;
+  if (summary != nullptr) PrintCarmenSummary(path, carmen, *summary);
+  const size_t odom_lines = carmen.odometry_from_laser_lines ? 0 : carmen.odometry.size();
+  bool laser_lines = carmen.odometry_from_laser_lines ||
+                     options.carmen_odometry == CarmenOdometry::kLaserLines;
+  std::string why;
+  if (carmen.odometry_from_laser_lines) {
+    why = "the log has no ODOM lines";
+  } else if (options.carmen_odometry == CarmenOdometry::kLaserLines) {
+    why = "as asked";
+  } else if (options.carmen_odometry == CarmenOdometry::kAuto && BunchedStamps(carmen.odometry)) {
+    laser_lines = true;
+    why = "the " + std::to_string(odom_lines) +
+          " ODOM lines' stamps are bunched (over a tenth of the steps under 20 ms) and "
+          "cannot be differenced";
+  }
+  if (laser_lines) {
+    log->odometry = LaserLineOdometry(carmen);
+    log->odometry_source = "the odometry pose on each of the " +
+                           std::to_string(carmen.scans.size()) + " laser lines (" + why + ")";
+  } else {
+    log->odometry = std::move(carmen.odometry);
+    log->odometry_source = "the " + std::to_string(log->odometry.size()) + " ODOM lines";
+  }
+  if (summary != nullptr) *summary << "  odometry: " << log->odometry_source << "\n";
+  log->scans = std::move(carmen.scans);
+  log->scan_odometry = std::move(carmen.scan_odometry);
+  return Status::Ok();
+}
+
 }  // namespace
 
-Status LoadSensorLog(const std::string& path, SensorLog* log, std::ostream* summary) {
+Status LoadSensorLog(const std::string& path, const SensorLogOptions& options, SensorLog* log,
+                     std::ostream* summary) {
   *log = SensorLog{};
-  if (EndsWith(path, ".rec")) {
-    Status status = LoadRecording(path, log, summary);
-    if (!status.ok()) return status;
-  } else {
-    CarmenLog carmen;
-    Status status = ReadCarmenLog(path, CarmenReadOptions{}, &carmen);
-    if (!status.ok()) return status;
-    if (summary != nullptr) PrintCarmenSummary(path, carmen, *summary);
-    log->odometry = std::move(carmen.odometry);
-    log->scans = std::move(carmen.scans);
-  }
+  Status status = EndsWith(path, ".rec") ? LoadRecording(path, log, summary)
+                                         : LoadCarmen(path, options, log, summary);
+  if (!status.ok()) return status;
   if (log->odometry.empty() && log->scans.empty()) {
     return Status::Error(path + ": no odometry and no laser samples");
   }
   return Status::Ok();
+}
+
+bool BunchedStamps(const std::vector<OdometrySample>& odometry) {
+  if (odometry.size() < 10) return false;
+  size_t short_steps = 0;
+  for (size_t i = 1; i < odometry.size(); ++i) {
+    if (odometry[i].stamp - odometry[i - 1].stamp < Duration::Milliseconds(20)) ++short_steps;
+  }
+  return short_steps * 10 > odometry.size();
 }
 
 std::vector<SensorEvent> MergeByStamp(const SensorLog& log) {

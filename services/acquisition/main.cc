@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
                        "e.g. to resume a replay after a restart")
             ->check(CLI::NonNegativeNumber);
       },
-      [&](mrslam::AcquisitionOptions* options) {
+      [&](mrslam::AcquisitionOptions* options, const mrslam::ServiceFlags&) {
         if (!source.empty()) options->set_source(source);
         if (rate >= 0) options->set_rate(rate);
         if (start_offset >= 0) options->set_start_offset_s(start_offset);

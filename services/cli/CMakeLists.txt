@@ -14,7 +14,8 @@ mrslam_add_executable(mrslam_cli OUTPUT_NAME mrslam
     CLI11::CLI11
     mrslam::carmen mrslam::carmen_writer mrslam::config mrslam::eval mrslam::fusion
     mrslam::holds mrslam::lines mrslam::map_file mrslam::motion mrslam::plot mrslam::pose
-    mrslam::recording mrslam::sim mrslam::slam mrslam::estimator)
+    mrslam::recording mrslam::sim mrslam::slam mrslam::estimator mrslam::estimator_config
+    mrslam::sensor_log)
 target_include_directories(mrslam_cli PRIVATE ${PROJECT_SOURCE_DIR})
 # The bundled scenarios are found in the source tree, in $MRSLAM_SCENARIOS_DIR or where
 # they are installed.

@@ -14,7 +14,7 @@
 
 #include "common/holds/hold_evaluation.h"
 #include "common/holds/hold_factory.h"
-#include "common/io/carmen_reader.h"
+#include "common/io/sensor_log.h"
 #include "common/motion/odometry_velocity.h"
 #include "services/cli/commands.h"
 
@@ -118,13 +118,16 @@ int RunHolds(const HoldsArgs& args) {
       return 2;
     }
   }
-  CarmenLog log;
-  const Status read = ReadCarmenLog(args.log, CarmenReadOptions(), &log);
+  // The holds are evaluated on the encoder stream as logged: a CARMEN log's ODOM lines,
+  // however bunched their stamps (the article's Figure 3 is about that stream).
+  SensorLogOptions load;
+  load.carmen_odometry = CarmenOdometry::kOdomLines;
+  SensorLog log;
+  const Status read = LoadSensorLog(args.log, load, &log, &std::cerr);
   if (!read.ok()) {
     std::cerr << "mrslam holds: " << read.message() << "\n";
     return 1;
   }
-  PrintCarmenSummary(args.log, log, std::cerr);
   const std::vector<OdometrySample> kept = Decimate(log.odometry, args.period_s);
 
   // (v, w) from the odometry pose increments, stamped at the middle of each interval;
@@ -189,7 +192,7 @@ Command AddHoldsCommand(CLI::App& tool) {
       "holds",
       "Extrapolation error of every hold on the odometry velocities of a log, i = 1..N "
       "periods ahead (rows: hold i mse_v mse_w)");
-  command.app->add_option("--log", args->log, "CARMEN log (.clf, .log)")
+  command.app->add_option("--log", args->log, "CARMEN log (.clf, .log) or recording (.rec)")
       ->required()
       ->check(CLI::ExistingFile);
   command.app

@@ -1,5 +1,5 @@
 // `mrslam lines --log IN [--fit single|multiple] [--config FILE] --out OUT`: the lines of
-// every scan of a CARMEN log (DESIGN.md contract), and `mrslam lines-article` (below). One row per
+// every scan of a CARMEN log or a recording (DESIGN.md contract), and `mrslam lines-article` (below). One row per
 // line, `stamp rho theta x1 y1 x2 y2 n_points` (laser frame; m, rad; stamp in s), scans in time
 // order; the reader's summary of the log and the extraction totals on stderr.
 
@@ -20,7 +20,7 @@
 
 #include "common/config/options_loader.h"
 #include "common/geometry/angle.h"
-#include "common/io/carmen_reader.h"
+#include "common/io/sensor_log.h"
 #include "common/lines/line_extractor.h"
 #include "common/pose/araujo_pose.h"
 #include "common/pose/pose_from_lines.h"
@@ -73,9 +73,8 @@ int RunLines(const LinesArgs& args) {
     return 2;
   }
 
-  CarmenLog log;
-  const Status read = ReadCarmenLog(args.log, CarmenReadOptions(), &log);
-  PrintCarmenSummary(args.log, log, std::cerr);
+  SensorLog log;
+  const Status read = LoadSensorLog(args.log, &log, &std::cerr);
   if (!read.ok()) {
     std::cerr << "mrslam lines: " << read.message() << "\n";
     return 1;
@@ -142,7 +141,7 @@ Command AddLinesCommand(CLI::App& tool) {
       "lines",
       "Extract lines from every scan of a CARMEN log (rows: stamp rho theta x1 y1 x2 "
       "y2 n_points, laser frame)");
-  command.app->add_option("--log", args->log, "CARMEN log (.clf, .log)")
+  command.app->add_option("--log", args->log, "CARMEN log (.clf, .log) or recording (.rec)")
       ->required()
       ->check(CLI::ExistingFile);
   command.app->add_option("--fit", args->fit, "single or multiple (PAPER.md 1, step 6)")

@@ -3,12 +3,16 @@
 //   --trajectory OUT [--map-out MAP] [--online]` (DESIGN.md contract), plus --period (Ts),
 // --lines-config, --set field=value overrides of the FastSLAM options and --stats-out.
 //
-// The log is replayed through SlamEstimator (common/estimator), the class the
-// mrslam-estimator service runs: odometry becomes (v, w) samples in a hold, the filter is
-// predicted every Ts through it (multirate) or only at the scans with a ZOH (single-rate),
-// and each scan's lines are fused at the scan's own stamp. --config takes the FastSLAM
-// options or the whole EstimatorOptions (scheduler, holds, extraction); flags override it. `--filter odometry` writes the log's raw odometry at the scans instead (the
-// dead-reckoning baseline any SLAM must beat).
+// The log (CARMEN or a .rec recording, read by LoadSensorLog, the loader the acquisition
+// service replays from) is fed in MergeByStamp's order, the order the acquisition
+// publishes, to SlamEstimator (common/estimator), the class the mrslam-estimator service
+// runs: the odometry becomes motion by EstimatorOptions.odometry_input (velocities through
+// the holds, or pose increments), the filter is predicted every Ts (multirate) or only at
+// the scans with a ZOH (single-rate), and each scan's lines are fused at the scan's own
+// stamp. --config takes the FastSLAM options (deploy/config/fastslam.pbtxt, which the
+// estimator service's deploy/config/estimator.pbtxt names) or the whole EstimatorOptions;
+// flags override it. `--filter odometry` writes the log's
+// raw odometry at the scans instead (the dead-reckoning baseline any SLAM must beat).
 
 #include <unistd.h>
 
@@ -18,6 +22,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,7 +31,8 @@
 #include "common/estimator/slam_estimator.h"
 #include "common/eval/trajectory.h"
 #include "common/holds/hold_factory.h"
-#include "common/io/carmen_reader.h"
+#include "common/estimator/estimator_config.h"
+#include "common/io/sensor_log.h"
 #include "common/io/map_file.h"
 #include "services/cli/commands.h"
 
@@ -49,42 +56,25 @@ struct SlamFlags {
   std::vector<std::string> overrides;
   std::string stats_out;
   bool quiet = false;
-  std::string odometry_input = "auto";
+  std::string odometry_input;  // empty: from the options (AUTO)
 };
-
-// Whether the odometry stamps are too bunched to difference into velocities: intel.clf's
-// ODOM and FLASER stamps are logging times that come in bursts (a third of the steps are
-// under 20 ms with the usual 3 cm of motion), so v = d / dt spikes to tens of m/s.
-bool BurstyStamps(const std::vector<OdometrySample>& odometry) {
-  if (odometry.size() < 10) return false;
-  size_t short_steps = 0;
-  for (size_t i = 1; i < odometry.size(); ++i) {
-    if (odometry[i].stamp - odometry[i - 1].stamp < Duration::Milliseconds(20)) ++short_steps;
-  }
-  return short_steps * 10 > odometry.size();
-}
 
 // --config holds FastSlamOptions (deploy/config/fastslam.pbtxt) or the whole
 // EstimatorOptions, as its "# proto-message:" header says (FastSlamOptions without one).
+// An EstimatorOptions' fastslam_file is read relative to the file.
 Status LoadSlamConfig(const std::string& path, EstimatorOptions* options) {
   const std::string message = ProtoMessageHeader(path);
-  if (message == "mrslam.EstimatorOptions") return LoadOptionsFile(path, options);
-  if (message.empty() || message == "mrslam.slam.FastSlamOptions") {
+  Status status;
+  if (message == "mrslam.EstimatorOptions") {
+    status = LoadOptionsFile(path, options);
+  } else if (message.empty() || message == "mrslam.slam.FastSlamOptions") {
     return LoadOptionsFile(path, options->mutable_fastslam());
+  } else {
+    return Status::Error(path + " holds a " + message +
+                         "; --config takes mrslam.slam.FastSlamOptions or mrslam.EstimatorOptions");
   }
-  return Status::Error(path + " holds a " + message +
-                       "; --config takes mrslam.slam.FastSlamOptions or mrslam.EstimatorOptions");
-}
-
-// The odometry pose of each laser line as a pose-only odometry sample at the scan's stamp.
-std::vector<OdometrySample> ScanOdometry(const CarmenLog& log) {
-  std::vector<OdometrySample> odometry(log.scans.size());
-  for (size_t i = 0; i < log.scans.size(); ++i) {
-    odometry[i].stamp = log.scans[i].stamp;
-    odometry[i].seq = i;
-    odometry[i].odom_from_robot = log.scan_odometry[i];
-  }
-  return odometry;
+  if (!status.ok()) return status;
+  return ResolveFastSlamFile(ConfigDirectory(path), options);
 }
 
 // "\rscans 1234/13631  412 scans/s  ETA 32 s" on a terminal, at most twice a second.
@@ -116,31 +106,35 @@ int Fail(const std::string& message) {
   return 1;
 }
 
-int RunSlam(const SlamFlags& flags) {
-  CarmenLog log;
-  if (Status s = ReadCarmenLog(flags.log, CarmenReadOptions(), &log); !s.ok()) {
-    return Fail(s.message());
+// --filter odometry: the odometry pose at each scan (the pose the log wrote with the scan,
+// else interpolated between the odometry poses around it).
+int WriteOdometryTrajectory(const SensorLog& log, const std::string& path) {
+  eval::Trajectory odometry, trajectory;
+  for (const OdometrySample& o : log.odometry) {
+    if (o.odom_from_robot) odometry.push_back({o.stamp, *o.odom_from_robot});
   }
-  if (log.scans.empty()) return Fail(flags.log + ": no laser scan");
-
-  if (flags.filter == "odometry") {
-    eval::Trajectory trajectory;
-    for (size_t i = 0; i < log.scans.size(); ++i) {
-      trajectory.push_back({log.scans[i].stamp, log.scan_odometry[i]});
+  for (size_t i = 0; i < log.scans.size(); ++i) {
+    std::optional<Pose2D> pose;
+    if (log.scan_odometry.size() == log.scans.size()) {
+      pose = log.scan_odometry[i];
+    } else {
+      pose = eval::PoseAt(odometry, log.scans[i].stamp, Duration::Seconds(1));
     }
-    if (Status s = eval::WriteTrajectoryFile(trajectory, flags.trajectory); !s.ok()) {
-      return Fail(s.message());
-    }
-    return 0;
+    if (pose) trajectory.push_back({log.scans[i].stamp, *pose});
   }
+  if (trajectory.empty()) return Fail(path + ": the log has no odometry pose at its scans");
+  if (Status s = eval::WriteTrajectoryFile(trajectory, path); !s.ok()) return Fail(s.message());
+  return 0;
+}
 
-  EstimatorOptions options;
+// The estimator's options: --config, then the flags over it.
+Status BuildOptions(const SlamFlags& flags, EstimatorOptions* options) {
   if (!flags.config.empty()) {
-    if (Status s = LoadSlamConfig(flags.config, &options); !s.ok()) return Fail(s.message());
+    if (Status s = LoadSlamConfig(flags.config, options); !s.ok()) return s;
   }
-  slam::FastSlamOptions& fastslam = *options.mutable_fastslam();
+  slam::FastSlamOptions& fastslam = *options->mutable_fastslam();
   for (const std::string& assignment : flags.overrides) {
-    if (Status s = ApplyOptionOverride(assignment, &fastslam); !s.ok()) return Fail(s.message());
+    if (Status s = ApplyOptionOverride(assignment, &fastslam); !s.ok()) return s;
   }
   if (flags.filter == "fastslam1") {
     fastslam.set_filter(slam::FastSlamOptions::FASTSLAM1);
@@ -151,68 +145,58 @@ int RunSlam(const SlamFlags& flags) {
   }
   if (flags.particles > 0) fastslam.set_particles(flags.particles);
   if (flags.seed >= 0) fastslam.set_seed(static_cast<uint64_t>(flags.seed));
-  SchedulerOptions& scheduler = *options.mutable_scheduler();
+  SchedulerOptions& scheduler = *options->mutable_scheduler();
   if (!flags.rate_mode.empty()) {
     scheduler.set_rate_mode(flags.rate_mode == "single" ? SchedulerOptions::SINGLE_RATE
                                                         : SchedulerOptions::MULTI_RATE);
   }
   if (flags.period_s > 0) scheduler.set_prediction_period_s(flags.period_s);
   if (!flags.hold.empty()) {
-    if (Status s = ApplyHoldName(flags.hold, scheduler.mutable_input_hold()); !s.ok()) {
-      return Fail(s.message());
-    }
+    if (Status s = ApplyHoldName(flags.hold, scheduler.mutable_input_hold()); !s.ok()) return s;
   }
   if (!flags.lines_config.empty()) {
-    if (Status s = LoadOptionsFile(flags.lines_config, options.mutable_extraction()); !s.ok()) {
-      return Fail(s.message());
+    if (Status s = LoadOptionsFile(flags.lines_config, options->mutable_extraction()); !s.ok()) {
+      return s;
     }
+  }
+  if (flags.odometry_input == "velocity") {
+    options->set_odometry_input(EstimatorOptions::VELOCITY);
+  } else if (flags.odometry_input == "increments") {
+    options->set_odometry_input(EstimatorOptions::INCREMENTS);
+  } else if (flags.odometry_input == "auto") {
+    options->set_odometry_input(EstimatorOptions::AUTO);
   }
   // Offline the whole log is known: samples are fed in stamp order and a long lag window
   // only costs queue memory (the in-order rule releases them promptly), so nothing is ever
-  // late, whatever the gaps in the log.
+  // late, whatever the gaps in the log. The lag changes when samples are released, never
+  // the calls on the filter.
   scheduler.set_max_lag_s(3600);
-  options.set_initial_pose_from_odometry(true);
+  options->set_initial_pose_from_odometry(true);
+  return CheckOptions(*options);
+}
 
-  bool increments = flags.odometry_input == "increments";
-  if (flags.odometry_input == "auto") {
-    increments = BurstyStamps(log.odometry) || log.odometry_from_laser_lines;
-  }
-  if (increments) {
-    // The odometry pose on each laser line, differenced between consecutive scans: each
-    // velocity stamped at the start of its interval and held by a ZOH applies the exact
-    // arc between the two scans over that interval, whatever the stamps say.
-    options.mutable_odometry_velocity()->set_increment_stamp(OdometryVelocityOptions::START);
-    options.mutable_odometry_velocity()->set_max_interval_s(3600);
-    scheduler.mutable_input_hold()->set_primitive(HoldOptions::ZOH);
-    scheduler.mutable_input_hold()->set_order(0);
-    scheduler.mutable_input_hold()->set_max_horizon_s(3600);
-  }
+struct SlamRun {
+  uint64_t scans_done = 0;
+  uint64_t fused = 0;
+  uint64_t refused = 0;              // samples the estimator did not take (each says why)
+  std::vector<double> paths_met_s;   // sampled every 100 fused scans
+  eval::Trajectory online;           // --online: the updated poses as published
+};
 
-  LineMap known_map;
-  if (fastslam.filter() == slam::FastSlamOptions::MCL) {
-    if (flags.known_map.empty()) return Fail("--filter mcl needs --map KNOWN_MAP");
-    if (Status s = LoadLineMapFile(flags.known_map, &known_map); !s.ok()) return Fail(s.message());
-  }
-  Status status;
-  std::unique_ptr<SlamEstimator> estimator = SlamEstimator::Create(
-      options, fastslam.filter() == slam::FastSlamOptions::MCL ? &known_map : nullptr, &status);
-  if (!estimator) return Fail(status.message());
-
-  eval::Trajectory online;
+// Feeds the whole log to the estimator in MergeByStamp's order (the acquisition's).
+Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimator,
+            SlamRun* run) {
   FILE* stats = nullptr;
   if (!flags.stats_out.empty()) {
     stats = std::fopen(flags.stats_out.c_str(), "w");
-    if (stats == nullptr) return Fail("cannot write " + flags.stats_out);
+    if (stats == nullptr) return Status::Error("cannot write " + flags.stats_out);
     std::fprintf(stats, "# stamp fused n_eff landmarks lines matched new removed resampled\n");
   }
-  uint64_t scans_done = 0, fused = 0;
-  // Where the particles' paths meet, sampled every 100 fused scans (a walk up the path tree).
-  std::vector<double> paths_met_s;
   estimator->SetUpdateCallback([&](const LineScan& lines, const slam::UpdateResult& result) {
-    ++scans_done;
-    if (result.fused) ++fused;
-    if (result.fused && fused % 100 == 0 && !flags.quiet) {
-      paths_met_s.push_back(estimator->filter().SecondsSincePathsMet());
+    ++run->scans_done;
+    if (result.fused) ++run->fused;
+    if (result.fused && run->fused % 100 == 0 && !flags.quiet) {
+      run->paths_met_s.push_back(estimator->filter().SecondsSincePathsMet());
     }
     if (stats) {
       std::fprintf(stats, "%.6f %d %.2f %u %d %d %d %d %d\n", lines.stamp.seconds(),
@@ -223,34 +207,104 @@ int RunSlam(const SlamFlags& flags) {
   });
   if (flags.online) {
     estimator->SetPoseCallback([&](const PoseEstimate& pose) {
-      if (pose.kind == PoseKind::kUpdated) online.push_back({pose.stamp, pose.map_from_robot});
+      if (pose.kind == PoseKind::kUpdated) run->online.push_back({pose.stamp, pose.map_from_robot});
     });
   }
   Progress progress(log.scans.size(), !flags.quiet && isatty(STDERR_FILENO));
-  uint64_t refused = 0;
-  auto count = [&](const Status& s) { refused += s.ok() ? 0 : 1; };  // each says why
-  // In stamp order, odometry before a scan with the same stamp (as the live acquisition
-  // publishes them).
-  const std::vector<OdometrySample> scan_odometry =
-      increments ? ScanOdometry(log) : std::vector<OdometrySample>();
-  const std::vector<OdometrySample>& odometry = increments ? scan_odometry : log.odometry;
-  size_t o = 0, k = 0;
-  while (o < odometry.size() || k < log.scans.size()) {
-    if (o < odometry.size() && (k >= log.scans.size() || odometry[o].stamp <= log.scans[k].stamp)) {
-      count(estimator->AddOdometry(odometry[o++]));
-    } else {
-      count(estimator->AddScan(log.scans[k++]));
-      progress.Show(scans_done);
+  auto count = [&](const Status& s) { run->refused += s.ok() ? 0 : 1; };
+  for (const SensorEvent& event : MergeByStamp(log)) {
+    switch (event.kind) {
+      case SensorEvent::Kind::kOdometry:
+        count(estimator->AddOdometry(log.odometry[event.index]));
+        break;
+      case SensorEvent::Kind::kGyro:
+        count(estimator->AddGyro(log.gyro[event.index]));
+        break;
+      case SensorEvent::Kind::kScan:
+        count(estimator->AddScan(log.scans[event.index]));
+        progress.Show(run->scans_done);
+        break;
     }
   }
   estimator->Flush();
-  progress.Show(scans_done, true);
+  progress.Show(run->scans_done, true);
   if (stats) std::fclose(stats);
+  return Status::Ok();
+}
 
-  eval::Trajectory trajectory;
-  if (flags.online) {
-    trajectory = online;
-  } else {
+void PrintSummary(const EstimatorOptions& options, const SlamEstimator& estimator,
+                  const SlamRun& run) {
+  const slam::FastSlamOptions& fastslam = options.fastslam();
+  const SchedulerOptions& scheduler = options.scheduler();
+  const slam::FastSlam& filter = estimator.filter();
+  const std::string hold = HoldOptions::Primitive_Name(scheduler.input_hold().primitive()) +
+                           std::to_string(scheduler.input_hold().order());
+  const bool increments = estimator.odometry_as_increments().value_or(false);
+  std::fprintf(stderr,
+               "mrslam slam: %s, %d particles, %s-rate, %s: %llu scans (%llu fused, %llu "
+               "resamplings), %u landmarks in the best map, %llu samples not used (the first "
+               "odometry pose, late or bad samples)\n",
+               slam::FastSlamOptions::Filter_Name(fastslam.filter()).c_str(), fastslam.particles(),
+               scheduler.rate_mode() == SchedulerOptions::SINGLE_RATE ? "single" : "multi",
+               increments ? "odometry as pose increments" : ("odometry velocities, hold " + hold).c_str(),
+               static_cast<unsigned long long>(run.scans_done),
+               static_cast<unsigned long long>(run.fused),
+               static_cast<unsigned long long>(filter.resamples()), filter.BestLandmarkCount(),
+               static_cast<unsigned long long>(run.refused));
+  if (fastslam.scan_match().enabled()) {
+    std::fprintf(stderr,
+                 "mrslam slam: scan matching refined %llu fused scans' motion (%llu of them "
+                 "on a retry within the reference scan's view), refused %llu, took the "
+                 "odometry for wrong %llu times\n",
+                 static_cast<unsigned long long>(filter.scan_matches()),
+                 static_cast<unsigned long long>(filter.scan_match_in_view_retries()),
+                 static_cast<unsigned long long>(filter.scan_match_refusals()),
+                 static_cast<unsigned long long>(filter.odometry_rejections()));
+  }
+  if (!run.paths_met_s.empty()) {
+    std::vector<double> met = run.paths_met_s;
+    std::sort(met.begin(), met.end());
+    std::fprintf(stderr,
+                 "mrslam slam: the particles' paths met %.1f s back (median of %zu samples, one "
+                 "per 100 fused scans; max %.1f s)\n",
+                 met[met.size() / 2], met.size(), met.back());
+  }
+  if (fastslam.map_match().enabled()) {
+    std::fprintf(stderr,
+                 "mrslam slam: beams-to-map matching refined %llu particle updates, refused "
+                 "%llu\n",
+                 static_cast<unsigned long long>(filter.map_matches()),
+                 static_cast<unsigned long long>(filter.map_match_refusals()));
+  }
+}
+
+int RunSlam(const SlamFlags& flags) {
+  SensorLog log;
+  std::ostringstream summary;
+  const Status loaded = LoadSensorLog(flags.log, &log, &summary);
+  if (!flags.quiet) std::cerr << summary.str();
+  if (!loaded.ok()) return Fail(loaded.message());
+  if (log.scans.empty()) return Fail(flags.log + ": no laser scan");
+  if (flags.filter == "odometry") return WriteOdometryTrajectory(log, flags.trajectory);
+
+  EstimatorOptions options;
+  if (Status s = BuildOptions(flags, &options); !s.ok()) return Fail(s.message());
+  const bool mcl = options.fastslam().filter() == slam::FastSlamOptions::MCL;
+  LineMap known_map;
+  if (mcl) {
+    if (flags.known_map.empty()) return Fail("--filter mcl needs --map KNOWN_MAP");
+    if (Status s = LoadLineMapFile(flags.known_map, &known_map); !s.ok()) return Fail(s.message());
+  }
+  Status status;
+  std::unique_ptr<SlamEstimator> estimator =
+      SlamEstimator::Create(options, mcl ? &known_map : nullptr, &status);
+  if (!estimator) return Fail(status.message());
+
+  SlamRun run;
+  if (Status s = Feed(log, flags, estimator.get(), &run); !s.ok()) return Fail(s.message());
+
+  eval::Trajectory trajectory = run.online;
+  if (!flags.online) {
     for (const slam::PathPose& p : estimator->filter().BestPath()) {
       trajectory.push_back({p.stamp, p.map_from_robot});
     }
@@ -263,47 +317,7 @@ int RunSlam(const SlamFlags& flags) {
       return Fail(st.message());
     }
   }
-  if (!flags.quiet) {
-    const std::string hold = HoldOptions::Primitive_Name(scheduler.input_hold().primitive()) +
-                             std::to_string(scheduler.input_hold().order());
-    std::fprintf(stderr,
-                 "mrslam slam: %s, %d particles, %s-rate, %s: %llu scans (%llu fused, %llu "
-                 "resamplings), %u landmarks in the best map, %llu samples not used (the first odometry "
-                 "pose, late or bad samples)\n",
-                 slam::FastSlamOptions::Filter_Name(fastslam.filter()).c_str(),
-                 fastslam.particles(),
-                 scheduler.rate_mode() == SchedulerOptions::SINGLE_RATE ? "single" : "multi",
-                 increments ? "odometry increments per scan" : ("hold " + hold).c_str(),
-                 static_cast<unsigned long long>(scans_done),
-                 static_cast<unsigned long long>(fused),
-                 static_cast<unsigned long long>(estimator->filter().resamples()),
-                 estimator->filter().BestLandmarkCount(), static_cast<unsigned long long>(refused));
-    if (fastslam.scan_match().enabled()) {
-      const slam::FastSlam& filter = estimator->filter();
-      std::fprintf(stderr,
-                   "mrslam slam: scan matching refined %llu fused scans' motion (%llu of them "
-                   "on a retry within the reference scan's view), refused %llu, took the "
-                   "odometry for wrong %llu times\n",
-                   static_cast<unsigned long long>(filter.scan_matches()),
-                   static_cast<unsigned long long>(filter.scan_match_in_view_retries()),
-                   static_cast<unsigned long long>(filter.scan_match_refusals()),
-                   static_cast<unsigned long long>(filter.odometry_rejections()));
-    }
-    if (!paths_met_s.empty()) {
-      std::sort(paths_met_s.begin(), paths_met_s.end());
-      std::fprintf(stderr,
-                   "mrslam slam: the particles' paths met %.1f s back (median of %zu samples, one "
-                   "per 100 fused scans; max %.1f s)\n",
-                   paths_met_s[paths_met_s.size() / 2], paths_met_s.size(), paths_met_s.back());
-    }
-    if (fastslam.map_match().enabled()) {
-      std::fprintf(stderr,
-                   "mrslam slam: beams-to-map matching refined %llu particle updates, refused "
-                   "%llu\n",
-                   static_cast<unsigned long long>(estimator->filter().map_matches()),
-                   static_cast<unsigned long long>(estimator->filter().map_match_refusals()));
-    }
-  }
+  if (!flags.quiet) PrintSummary(options, *estimator, run);
   return 0;
 }
 
@@ -314,7 +328,7 @@ Command AddSlamCommand(CLI::App& tool) {
   Command command;
   command.app = tool.add_subcommand("slam", "Multirate FastSLAM 1.0/2.0 or MCL over a log");
   CLI::App* app = command.app;
-  app->add_option("--log", flags->log, "CARMEN log (.clf, .log)")->required()->check(CLI::ExistingFile);
+  app->add_option("--log", flags->log, "CARMEN log (.clf, .log) or recording (.rec)")->required()->check(CLI::ExistingFile);
   app->add_option("--filter", flags->filter, "fastslam1 | fastslam2 | mcl | odometry")
       ->check(CLI::IsMember({"fastslam1", "fastslam2", "mcl", "odometry"}));
   app->add_option("--particles", flags->particles, "Number of particles")->check(CLI::Range(1, 100000));
@@ -323,7 +337,7 @@ Command AddSlamCommand(CLI::App& tool) {
   app->add_option("--hold", flags->hold, "Input hold: zoh, lagrange1, lagrange2, spline2, bezier2, taylor2, ...");
   app->add_option("--map", flags->known_map, "Known line map (MCL)")->check(CLI::ExistingFile);
   app->add_option("--seed", flags->seed, "Random seed")->check(CLI::NonNegativeNumber);
-  app->add_option("--config", flags->config, "FastSlamOptions text file (deploy/config/fastslam.pbtxt)")
+  app->add_option("--config", flags->config, "FastSlamOptions (deploy/config/fastslam.pbtxt) or EstimatorOptions text file")
       ->check(CLI::ExistingFile);
   app->add_option("--trajectory", flags->trajectory, "Output trajectory, rows `stamp x y theta`")->required();
   app->add_option("--map-out", flags->map_out, "Output line map file (best particle)");
@@ -336,10 +350,10 @@ Command AddSlamCommand(CLI::App& tool) {
   app->add_option("--stats-out", flags->stats_out, "Per-scan rows: stamp fused n_eff landmarks lines matched new removed resampled");
   app->add_flag("--quiet", flags->quiet, "No progress line or summary");
   app->add_option("--odometry-input", flags->odometry_input,
-                  "velocity: (v, w) from the odometry through the scheduler and its holds; "
-                  "increments: the odometry arc between scans (for logs whose stamps cannot be "
-                  "differenced); auto (default): increments when the stamps are bursty or the "
-                  "log has no ODOM lines")
+                  "EstimatorOptions.odometry_input: velocity: (v, w) through the scheduler's "
+                  "holds; increments: the exact arc between consecutive odometry poses; auto "
+                  "(the default): increments for a pose-only odometry (CARMEN), velocity for "
+                  "one with speeds")
       ->check(CLI::IsMember({"auto", "velocity", "increments"}));
   command.run = [flags] { return RunSlam(*flags); };
   return command;

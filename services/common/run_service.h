@@ -7,7 +7,8 @@
 //   Service(const Options&, const dds::Participant&);  // may throw on bad setup
 //   void Run();    // until Stop(); saves what it must before returning
 //   void Stop();   // thread-safe
-// and may add its own flags with `static void AddFlags(CLI::App&, Options*)`.
+// A main may add its own flags (add_flags) and apply them to the loaded options
+// (apply_flags, which also sees the common flags, e.g. where --config was).
 
 #include <atomic>
 #include <cstdio>
@@ -27,7 +28,7 @@ namespace mrslam {
 template <typename Service, typename Options>
 int RunService(const std::string& name, const std::string& description, int argc, char** argv,
                std::function<void(CLI::App&)> add_flags = {},
-               std::function<Status(Options*)> apply_flags = {}) {
+               std::function<Status(Options*, const ServiceFlags&)> apply_flags = {}) {
   CLI::App app{description, name};
   ServiceFlags flags;
   AddServiceFlags(app, &flags);
@@ -39,7 +40,7 @@ int RunService(const std::string& name, const std::string& description, int argc
   }
   Options options;
   Status status = LoadServiceOptions(flags, &options);
-  if (status.ok() && apply_flags) status = apply_flags(&options);
+  if (status.ok() && apply_flags) status = apply_flags(&options, flags);
   if (!status.ok()) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), status.message().c_str());
     return 2;

@@ -3,4 +3,5 @@ mrslam_add_library(estimator_service
   PROTOS estimator_service_options.proto
   DEPS mrslam::service mrslam::estimator mrslam::dds mrslam::health mrslam::logging mrslam::eval
     mrslam::atomic_file)
-mrslam_add_executable(mrslam-estimator SOURCES main.cc DEPS mrslam::estimator_service)
+mrslam_add_executable(mrslam-estimator SOURCES main.cc
+  DEPS mrslam::estimator_service mrslam::estimator_config)

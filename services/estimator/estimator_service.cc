@@ -16,10 +16,6 @@ const char* kOdometry = dds::topics::kOdometry.name;
 const char* kGyro = dds::topics::kGyro.name;
 const char* kLines = dds::topics::kLines.name;
 const char* kScan = dds::topics::kScan.name;
-// Scans kept for the lines still to come: a few laser periods of extraction delay.
-constexpr size_t kRecentScans = 8;
-// How long lines that overtook their scan wait for it (wall time).
-constexpr std::chrono::milliseconds kScanWait(20);
 const char* kClock = dds::topics::kClock.name;
 
 uint64_t LateHeldInputs(const MultirateScheduler::Stats& stats) {
@@ -121,6 +117,9 @@ void EstimatorService::StartEstimator(const LineMap* known_map) {
     const std::optional<Pose2D> odom_now =
         latest_odometry_ ? latest_odometry_->odom_from_robot : std::nullopt;
     const Pose2D start = ResumePose(*resume_from_, odom_now);
+    // The saved pose, in the map frame of the run that saved it (which may have been the
+    // odometry frame: initial_pose_from_odometry), not the odometry pose now.
+    options.set_initial_pose_from_odometry(false);
     options.set_initial_x_m(start.x);
     options.set_initial_y_m(start.y);
     options.set_initial_theta_deg(RadToDeg(start.theta));
@@ -225,7 +224,10 @@ void EstimatorService::Advance(Time now) {
   if (data_time_ && now <= *data_time_) return;
   data_time_ = now;
   if (estimator_ && options_.time_source() == EstimatorServiceOptions::DATA_CLOCK) {
-    estimator_->AdvanceTo(now);
+    (void)Timed([&] {
+      estimator_->AdvanceTo(now);
+      return Status::Ok();
+    });
   }
 }
 
@@ -253,7 +255,7 @@ void EstimatorService::OnOdometry(const mrslam_WheelOdometry& msg) {
                                    recent_odometry_poses_.begin() + 128);
     }
   }
-  status = estimator_->AddOdometry(sample);
+  status = Timed([&] { return estimator_->AddOdometry(sample); });
   if (!status.ok()) {
     monitor_.OnLate(kOdometry);
     warnings_.Warn("odometry refused", "odometry: " + status.message());
@@ -270,7 +272,7 @@ void EstimatorService::OnGyro(const mrslam_YawRate& msg) {
   }
   if (!AcceptStamp(kGyro, sample.stamp)) return;
   monitor_.OnSample(kGyro, sample.stamp);
-  status = estimator_->AddGyro(sample);
+  status = Timed([&] { return estimator_->AddGyro(sample); });
   if (!status.ok()) {
     monitor_.OnLate(kGyro);
     warnings_.Warn("gyro refused", "gyro: " + status.message());
@@ -288,41 +290,26 @@ void EstimatorService::OnLines(const mrslam_LineScan& msg) {
   if (!AcceptStamp(kLines, lines.stamp)) return;
   monitor_.OnSample(kLines, lines.stamp);
   // The scan may be waiting in its reader behind these lines (one wake of the waitset
-  // serves the readers in turn): take it first.
+  // serves the readers in turn): give it first, so that the lines need not wait for it.
   scan_reader_.Take([this](const mrslam_LaserScan& m, const dds_sample_info_t&) { OnScan(m); });
-  if (const LaserScan* raw = FindScanOfLines(&recent_scans_, lines)) {
-    FuseLines(std::move(lines), raw);
-    return;
-  }
-  // Rarely the lines overtake their own scan (it goes to two readers, one of them the
-  // line extractor): while scans come, wait for it a moment (OnScan, SpinOnce).
-  if (scans_seen_ > 0 && recent_scans_.empty()) {
-    if (pending_lines_) FuseLines(std::move(*pending_lines_), nullptr);
-    pending_lines_ = std::move(lines);
-    pending_since_ = std::chrono::steady_clock::now();
-    return;
-  }
-  FuseLines(std::move(lines), nullptr);
-}
-
-void EstimatorService::FuseLines(LineScan lines, const LaserScan* raw) {
-  pending_lines_.reset();
-  // The compute of what the scan released: the predictions up to its stamp and the update.
-  const auto start = std::chrono::steady_clock::now();
-  if (raw) ++lines_with_scan_;
-  const Status status = estimator_->AddLines(std::move(lines), raw);
-  update_time_.Add(
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  status = Timed([&] { return estimator_->AddLines(std::move(lines)); });
   if (!status.ok()) {
     monitor_.OnLate(kLines);
     warnings_.Warn("lines refused", "lines: " + status.message());
   }
 }
 
-void EstimatorService::FusePendingLinesIfStale() {
-  if (pending_lines_ && std::chrono::steady_clock::now() - pending_since_ > kScanWait) {
-    FuseLines(std::move(*pending_lines_), nullptr);
+Status EstimatorService::Timed(const std::function<Status()>& call) {
+  const uint64_t updates_before = updates_;
+  const auto start = std::chrono::steady_clock::now();
+  const Status status = call();
+  // The compute of what a line scan released: the predictions up to its stamp and the
+  // update, in whichever call released it.
+  if (updates_ > updates_before) {
+    update_time_.Add(std::chrono::duration<double, std::milli>(
+                         std::chrono::steady_clock::now() - start).count());
   }
+  return status;
 }
 
 void EstimatorService::OnScan(const mrslam_LaserScan& msg) {
@@ -332,18 +319,9 @@ void EstimatorService::OnScan(const mrslam_LaserScan& msg) {
     return;
   }
   monitor_.OnSample(kScan, scan.stamp);
-  ++scans_seen_;
-  if (!recent_scans_.empty() && scan.stamp <= recent_scans_.back().stamp) return;
-  recent_scans_.push_back(std::move(scan));
-  if (recent_scans_.size() > kRecentScans) recent_scans_.pop_front();
-  if (pending_lines_ && estimator_) {
-    const LaserScan& newest = recent_scans_.back();
-    if (IsScanOfLines(newest, *pending_lines_)) {
-      FuseLines(std::move(*pending_lines_), &newest);
-    } else if (newest.stamp > pending_lines_->stamp) {
-      FuseLines(std::move(*pending_lines_), nullptr);  // its scan was lost
-    }
-  }
+  if (!estimator_) return;
+  // Kept for its lines (SlamEstimator joins them); a repeated scan is not kept twice.
+  (void)Timed([&] { return estimator_->AddLaserScan(std::move(scan)); });
 }
 
 void EstimatorService::OnClock(const mrslam_Clock& msg) {
@@ -438,6 +416,12 @@ void EstimatorService::PublishHealth(bool force) {
                       {"map_matches", static_cast<double>(estimator_->filter().map_matches())},
                       {"map_match_refusals",
                        static_cast<double>(estimator_->filter().map_match_refusals())},
+                      {"lines_with_scan",
+                       static_cast<double>(estimator_->join_stats().with_scan)},
+                      {"lines_without_scan",
+                       static_cast<double>(estimator_->join_stats().without_scan)},
+                      {"odometry_as_increments",
+                       estimator_->odometry_as_increments().value_or(false) ? 1.0 : 0.0},
                       {"poses_published", static_cast<double>(poses_published_)}};
   }
   health_.MaybePublish(report, WallClockNow(), force);
@@ -448,10 +432,12 @@ void EstimatorService::SpinOnce(Duration timeout) {
   if (options_.time_source() == EstimatorServiceOptions::SYSTEM_CLOCK && estimator_) {
     const Time now = WallClockNow();
     data_time_ = now;
-    estimator_->AdvanceTo(now);
+    (void)Timed([&] {
+      estimator_->AdvanceTo(now);
+      return Status::Ok();
+    });
   }
   MaybeResume(served_map_ ? &*served_map_ : nullptr);
-  if (estimator_) FusePendingLinesIfStale();
   PublishHealth(false);
 }
 
@@ -472,12 +458,15 @@ void EstimatorService::WriteTrajectory() {
 
 void EstimatorService::Run() {
   while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(50));
-  if (pending_lines_ && estimator_) FuseLines(std::move(*pending_lines_), nullptr);
-  if (estimator_) estimator_->Flush();
+  if (estimator_) (void)Timed([&] { estimator_->Flush(); return Status::Ok(); });
   WriteTrajectory();
   if (!options_.checkpoint_file().empty() && last_pose_) SaveCheckpoint(*last_pose_);
-  spdlog::info("published {} poses and map version {}; {} line scans came with their raw scan",
-               poses_published_, map_version_, lines_with_scan_);
+  if (estimator_) {
+    const SlamEstimator::JoinStats& join = estimator_->join_stats();
+    spdlog::info("published {} poses and map version {}; {} line scans fused with their raw "
+                 "scan, {} without ({} waited for it)",
+                 poses_published_, map_version_, join.with_scan, join.without_scan, join.waited);
+  }
   HealthReport report;
   report.state = ServiceState::kStopping;
   report.inputs = monitor_.Inputs();

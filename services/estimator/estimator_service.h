@@ -2,8 +2,8 @@
 #define MRSLAM_SERVICES_ESTIMATOR_ESTIMATOR_SERVICE_H_
 
 #include <chrono>
-#include <deque>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -48,8 +48,9 @@ class EstimatorService {
   void OnGyro(const mrslam_YawRate& msg);
   void OnLines(const mrslam_LineScan& msg);
   void OnScan(const mrslam_LaserScan& msg);
-  void FuseLines(LineScan lines, const LaserScan* raw);
-  void FusePendingLinesIfStale();
+  // Runs a call on the estimator; when it fused a line scan, its duration is the scan's
+  // compute (health: latency and update_time_ms_p50).
+  Status Timed(const std::function<Status()>& call);
   void OnClock(const mrslam_Clock& msg);
   void OnMap(const mrslam_LineMap& msg);
   void OnPose(const PoseEstimate& pose);
@@ -99,13 +100,6 @@ class EstimatorService {
   uint64_t updates_ = 0;
   uint64_t map_version_ = 0;
   std::vector<mrslam_Landmark> landmark_storage_;
-  // The raw scans the lines come from (they arrive first): their beams tell the filter
-  // which landmarks were occluded, as offline.
-  std::deque<LaserScan> recent_scans_;
-  uint64_t lines_with_scan_ = 0;
-  uint64_t scans_seen_ = 0;
-  std::optional<LineScan> pending_lines_;  // lines that came before their scan
-  std::chrono::steady_clock::time_point pending_since_;
   // Checkpoint and resume.
   std::optional<EstimatorCheckpoint> resume_from_;
   std::optional<LineMap> served_map_;

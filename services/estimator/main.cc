@@ -1,4 +1,5 @@
 // mrslam-estimator: multirate FastSLAM 1.0/2.0 or MCL over DDS (services/estimator/).
+#include "common/estimator/estimator_config.h"
 #include "services/common/run_service.h"
 #include "services/estimator/estimator_service.h"
 
@@ -15,9 +16,11 @@ int main(int argc, char** argv) {
         app.add_option("--checkpoint", checkpoint,
                        "save the estimate here while running; resume from it on start");
       },
-      [&](mrslam::EstimatorServiceOptions* options) {
+      [&](mrslam::EstimatorServiceOptions* options, const mrslam::ServiceFlags& flags) {
         if (!trajectory.empty()) options->set_trajectory_out(trajectory);
         if (!checkpoint.empty()) options->set_checkpoint_file(checkpoint);
-        return mrslam::Status::Ok();
+        // estimator.fastslam_file: the one copy of the filter's settings (fastslam.pbtxt).
+        return mrslam::ResolveFastSlamFile(mrslam::ConfigDirectory(flags.config_file),
+                                           options->mutable_estimator());
       });
 }

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
         app.add_option("--svg-every", svg_every, "SVG every N versions (0: on shutdown only)")
             ->check(CLI::NonNegativeNumber);
       },
-      [&](mrslam::MapServerOptions* options) {
+      [&](mrslam::MapServerOptions* options, const mrslam::ServiceFlags&) {
         if (!map_file.empty()) options->set_map_file(map_file);
         if (!svg_file.empty()) options->set_svg_file(svg_file);
         if (svg_every >= 0) options->set_svg_every(svg_every);

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
         app.add_option("--out", output, "recording file (.rec)");
         app.add_option("--topic", topics, "topic to record (repeatable; default all)");
       },
-      [&](mrslam::RecorderOptions* options) {
+      [&](mrslam::RecorderOptions* options, const mrslam::ServiceFlags&) {
         if (!output.empty()) options->set_output(output);
         for (const std::string& t : topics) options->add_topics(t);
         return mrslam::Status::Ok();

@@ -18,11 +18,10 @@ if(TARGET mrslam-estimator)
   add_dependencies(service_faults_test mrslam-estimator mrslam-map-server)
   mrslam_add_test(deploy_configs_test SOURCES deploy_configs_test.cc
     DEPS mrslam::acquisition_service mrslam::estimator_service mrslam::line_extractor_service
-      mrslam::map_server_service mrslam::recorder_service mrslam::config
+      mrslam::map_server_service mrslam::recorder_service mrslam::config mrslam::estimator_config
     LABELS "integration")
   mrslam_add_test(live_offline_test SOURCES live_offline_test.cc
-    DEPS mrslam::estimator mrslam::eval mrslam::estimator_service mrslam::dds
-    LABELS "integration;dds" TIMEOUT 300)
+    DEPS mrslam::eval mrslam::dds LABELS "integration;dds" TIMEOUT 300)
   add_dependencies(live_offline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
     mrslam_cli)
 endif()

@@ -9,10 +9,12 @@
 #include <string>
 
 #include <google/protobuf/message.h>
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
 #include "common/config/options_loader.h"
 #include "common/dds/dds_options.pb.h"
+#include "common/estimator/estimator_config.h"
 #include "common/fusion/scheduler_options.pb.h"
 #include "common/lines/line_extraction_options.pb.h"
 #include "common/logging/logging_options.pb.h"
@@ -61,6 +63,29 @@ TEST(DeployConfigsTest, EveryShippedConfigLoadsAndValidatesAsItsMessage) {
     EXPECT_TRUE(status.ok()) << status.message();
   }
   EXPECT_GE(files, 11);
+}
+
+// One configuration: the estimator service runs the FastSLAM options the README's results
+// were measured with (`mrslam slam --config deploy/config/fastslam.pbtxt`), from that file,
+// not from a second copy that could drift.
+TEST(DeployConfigsTest, TheEstimatorServiceRunsTheFastSlamOptionsOfFastslamPbtxt) {
+  const std::string dir = std::string(MRSLAM_SOURCE_DIR) + "/deploy/config";
+  EstimatorServiceOptions service;
+  ASSERT_TRUE(LoadOptionsFile(dir + "/estimator.pbtxt", &service).ok());
+  EXPECT_EQ(service.estimator().fastslam_file(), "fastslam.pbtxt");
+  EXPECT_FALSE(service.estimator().has_fastslam())
+      << "estimator.pbtxt sets FastSLAM fields of its own: put them in fastslam.pbtxt";
+  const Status resolved = ResolveFastSlamFile(ConfigDirectory(dir + "/estimator.pbtxt"),
+                                              service.mutable_estimator());
+  ASSERT_TRUE(resolved.ok()) << resolved.message();
+  slam::FastSlamOptions offline;
+  ASSERT_TRUE(LoadOptionsFile(dir + "/fastslam.pbtxt", &offline).ok());
+  std::string difference;
+  google::protobuf::util::MessageDifferencer differencer;
+  differencer.ReportDifferencesToString(&difference);
+  EXPECT_TRUE(differencer.Compare(service.estimator().fastslam(), offline)) << difference;
+  // And the filter is the tuned one, not the defaults (scan matching is off by default).
+  EXPECT_TRUE(service.estimator().fastslam().scan_match().enabled());
 }
 
 }  // namespace

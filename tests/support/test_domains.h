@@ -26,6 +26,8 @@ enum TestDomain : int {
   kBadSamplesDomain = 134,
   kLiveOfflineRealTimeDomain = 135,
   kLiveOfflineFastDomain = 136,
+  kLiveOfflineIntelDomain = 137,
+  kLiveOfflineFr079Domain = 138,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),

@@ -4,6 +4,8 @@
 
 #include <set>
 
+#include "common/geometry/angle.h"
+#include "common/motion/arc_motion.h"
 #include "tests/support/wall_world.h"
 
 namespace mrslam {
@@ -79,6 +81,192 @@ TEST(SlamEstimatorTest, NewLandmarksOfAResumedRunGetIdsAfterTheMapsOwn) {
   std::set<uint64_t> ids;
   for (const MapLandmark& m : estimator->filter().BestMap().landmarks) ids.insert(m.id);
   EXPECT_EQ(ids, (std::set<uint64_t>{41, 42, 43, 44}));
+}
+
+// One particle, no motion noise: the filter's pose is the motion it was given.
+EstimatorOptions Noiseless() {
+  EstimatorOptions options;
+  slam::FastSlamOptions& f = *options.mutable_fastslam();
+  f.set_filter(slam::FastSlamOptions::FASTSLAM1);
+  f.set_particles(1);
+  MotionNoiseOptions& noise = *f.mutable_motion()->mutable_noise();
+  for (auto set : {&MotionNoiseOptions::set_d_var_per_m, &MotionNoiseOptions::set_d_var_per_rad,
+                   &MotionNoiseOptions::set_phi_var_per_m, &MotionNoiseOptions::set_phi_var_per_rad,
+                   &MotionNoiseOptions::set_lateral_var_per_m, &MotionNoiseOptions::set_d_var_per_s,
+                   &MotionNoiseOptions::set_phi_var_per_s}) {
+    (noise.*set)(0.0);
+  }
+  options.set_initial_pose_from_odometry(true);
+  options.mutable_scheduler()->set_max_lag_s(3600);
+  return options;
+}
+
+// Integrated odometry poses along a curve, stamped as intel.clf's logger stamps them: in
+// bunches a millisecond apart, with gaps of up to 1.2 s between bunches.
+std::vector<OdometrySample> BunchedPoses() {
+  std::vector<OdometrySample> samples;
+  const double gaps[] = {0.001, 0.4, 0.001, 0.002, 1.2, 0.001, 0.35, 0.8, 0.001, 0.5};
+  double t = 10.0;
+  Pose2D pose(1.0, 2.0, 0.3);
+  for (int k = 0; k < 10; ++k) {
+    OdometrySample o;
+    o.stamp = Time::FromSeconds(t);
+    o.seq = k;
+    o.odom_from_robot = pose;
+    samples.push_back(o);
+    t += gaps[k];
+    // The robot's true motion is not what the stamps say: an arc of 0.1 to 0.19 m and a
+    // turn a sample, however long the interval.
+    pose = pose * ArcIncrement(0.1 + 0.01 * k, 0.05 * (k % 3) - 0.04);
+  }
+  return samples;
+}
+
+// The pose predicted to the last sample's stamp (the update there draws the particles with
+// the proposal's floor on its spread: not the motion alone).
+Pose2D FinalPose(const EstimatorOptions& options, const std::vector<OdometrySample>& poses,
+                 bool* increments) {
+  Status status;
+  auto estimator = SlamEstimator::Create(options, nullptr, &status);
+  EXPECT_TRUE(estimator) << status.message();
+  std::optional<Pose2D> predicted;
+  estimator->SetPoseCallback([&](const PoseEstimate& p) {
+    if (p.kind == PoseKind::kPredicted && p.stamp == poses.back().stamp) {
+      predicted = p.map_from_robot;
+    }
+  });
+  for (const OdometrySample& o : poses) (void)estimator->AddOdometry(o);
+  // An empty line scan at the last stamp predicts the filter to it.
+  LineScan end;
+  end.stamp = poses.back().stamp;
+  EXPECT_TRUE(estimator->AddLines(end).ok());
+  estimator->Flush();
+  *increments = estimator->odometry_as_increments().value_or(false);
+  EXPECT_TRUE(predicted.has_value()) << "no pose predicted to the last stamp";
+  return predicted.value_or(Pose2D());
+}
+
+TEST(SlamEstimatorTest, PoseOnlyOdometryIsAppliedAsItsExactIncrementsWhateverTheStamps) {
+  const std::vector<OdometrySample> poses = BunchedPoses();
+  const Pose2D truth = RelativePose(*poses.front().odom_from_robot, *poses.back().odom_from_robot);
+  const Pose2D start = *poses.front().odom_from_robot;  // the map frame is the odometry's
+  bool increments = false;
+  const Pose2D automatic = start.inverse() * FinalPose(Noiseless(), poses, &increments);
+  EXPECT_TRUE(increments) << "AUTO: pose-only samples are increments";
+  EXPECT_NEAR(automatic.x, truth.x, 1e-9);
+  EXPECT_NEAR(automatic.y, truth.y, 1e-9);
+  EXPECT_NEAR(AngleDifference(automatic.theta, truth.theta), 0.0, 1e-9);
+
+  // The same samples differenced into velocities through the hold: the bunched stamps make
+  // spikes of v = d / dt, and the pose misses by far more.
+  EstimatorOptions velocity = Noiseless();
+  velocity.set_odometry_input(EstimatorOptions::VELOCITY);
+  velocity.mutable_odometry_velocity()->set_max_interval_s(2.0);
+  const Pose2D through_hold = start.inverse() * FinalPose(velocity, poses, &increments);
+  EXPECT_FALSE(increments);
+  EXPECT_GT((through_hold.translation() - truth.translation()).norm(), 0.05);
+}
+
+TEST(SlamEstimatorTest, OdometryWithSpeedsGoesThroughTheHoldsAndIncrementsNeedAPose) {
+  Status status;
+  auto automatic = SlamEstimator::Create(Noiseless(), nullptr, &status);
+  ASSERT_TRUE(automatic) << status.message();
+  EXPECT_FALSE(automatic->odometry_as_increments().has_value());
+  // An encoder's first sample has a pose and no speeds yet (the simulator's): not settled.
+  OdometrySample first;
+  first.odom_from_robot = Pose2D();
+  EXPECT_FALSE(automatic->AddOdometry(first).ok());  // no motion told yet
+  EXPECT_FALSE(automatic->odometry_as_increments().has_value());
+  OdometrySample with_speeds;
+  with_speeds.stamp = Time::FromSeconds(0.1);
+  with_speeds.velocity = Eigen::Vector2d(0.5, 0.0);
+  with_speeds.odom_from_robot = Pose2D(0.05, 0, 0);
+  ASSERT_TRUE(automatic->AddOdometry(with_speeds).ok());
+  EXPECT_EQ(automatic->odometry_as_increments(), std::optional<bool>(false));
+
+  EstimatorOptions options = Noiseless();
+  options.set_odometry_input(EstimatorOptions::INCREMENTS);
+  auto increments = SlamEstimator::Create(options, nullptr, &status);
+  ASSERT_TRUE(increments) << status.message();
+  OdometrySample speeds_only;
+  speeds_only.velocity = Eigen::Vector2d(0.5, 0.0);
+  const Status refused = increments->AddOdometry(speeds_only);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("has no pose"), std::string::npos) << refused.message();
+  EXPECT_EQ(increments->refused_odometry(), 1u);
+}
+
+// A scan and its lines, as the line extractor would publish them.
+struct ScanAndLines {
+  LaserScan scan;
+  LineScan lines;
+};
+ScanAndLines At(double seconds, uint64_t seq) {
+  ScanAndLines s;
+  s.scan.stamp = s.lines.stamp = Time::FromSeconds(seconds);
+  s.scan.seq = s.lines.scan_seq = seq;
+  s.lines.seq = seq;
+  s.scan.angle_min = -1.5;
+  s.scan.angle_increment = 0.01;
+  s.scan.range_max = 30;
+  s.scan.ranges.assign(300, 5.0f);
+  return s;
+}
+
+TEST(SlamEstimatorTest, LinesAreJoinedWithTheirScanByStampAndSeqWhateverComesFirst) {
+  EstimatorOptions options = Noiseless();
+  options.mutable_scheduler()->set_max_lag_s(0.5);
+  options.set_scan_wait_s(0.2);
+  Status status;
+  auto estimator = SlamEstimator::Create(options, nullptr, &status);
+  ASSERT_TRUE(estimator) << status.message();
+  int updates = 0;
+  estimator->SetUpdateCallback([&](const LineScan&, const slam::UpdateResult&) { ++updates; });
+
+  // The scan first, as usual.
+  ScanAndLines a = At(1.0, 0);
+  ASSERT_TRUE(estimator->AddLaserScan(a.scan).ok());
+  ASSERT_TRUE(estimator->AddLines(a.lines).ok());
+  // The lines first: they wait for their scan, in data time, then are fused with it.
+  ScanAndLines b = At(1.4, 1);
+  ASSERT_TRUE(estimator->AddLines(b.lines).ok());
+  EXPECT_EQ(estimator->join_stats().waited, 1u);
+  estimator->AdvanceTo(Time::FromSeconds(1.5));  // within scan_wait_s: still waiting
+  ASSERT_TRUE(estimator->AddLaserScan(b.scan).ok());
+  // Lines whose scan was lost: a newer scan tells.
+  ScanAndLines c = At(1.8, 2);
+  ScanAndLines d = At(2.2, 3);
+  ASSERT_TRUE(estimator->AddLines(c.lines).ok());
+  ASSERT_TRUE(estimator->AddLaserScan(d.scan).ok());
+  ASSERT_TRUE(estimator->AddLines(d.lines).ok());
+  // Lines whose scan never comes: data time passing scan_wait_s releases them.
+  ScanAndLines e = At(2.6, 4);
+  ASSERT_TRUE(estimator->AddLines(e.lines).ok());
+  estimator->AdvanceTo(Time::FromSeconds(2.7));
+  EXPECT_EQ(estimator->join_stats().without_scan + estimator->join_stats().with_scan +
+                static_cast<uint64_t>(estimator->scheduler().queued()),
+            4u);  // e is still waiting, not yet in the scheduler
+  estimator->AdvanceTo(Time::FromSeconds(2.85));
+  estimator->Flush();
+  EXPECT_EQ(updates, 5);
+  EXPECT_EQ(estimator->join_stats().with_scan, 3u);     // a, b, d
+  EXPECT_EQ(estimator->join_stats().without_scan, 2u);  // c, e
+  EXPECT_EQ(estimator->join_stats().waited, 3u);        // b, c, e
+  EXPECT_EQ(estimator->scheduler().stats().streams[2].late, 0u);
+}
+
+TEST(SlamEstimatorTest, WithoutRawScansLinesAreFusedAtOnceAndAScanWaitMustFitTheLag) {
+  Status status;
+  auto estimator = SlamEstimator::Create(Noiseless(), nullptr, &status);
+  ASSERT_TRUE(estimator) << status.message();
+  ASSERT_TRUE(estimator->AddLines(At(1.0, 0).lines).ok());
+  EXPECT_EQ(estimator->join_stats().waited, 0u);
+
+  EstimatorOptions options = Noiseless();
+  options.mutable_scheduler()->set_max_lag_s(0.1);
+  options.set_scan_wait_s(0.1);
+  EXPECT_FALSE(SlamEstimator::Create(options, nullptr, &status));
+  EXPECT_NE(status.message().find("scan_wait_s"), std::string::npos) << status.message();
 }
 
 }  // namespace

@@ -310,6 +310,37 @@ TEST_F(MultirateSchedulerTest, WaitsForTheSlowerStreamUpToTheLag) {
   }
 }
 
+TEST_F(MultirateSchedulerTest, AnInputsHoldIsReplacedOnlyBeforeItsFirstSample) {
+  Make(options_);  // the default hold: lagrange1
+  HoldOptions zoh;
+  zoh.set_primitive(HoldOptions::ZOH);
+  zoh.set_order(0);
+  ASSERT_TRUE(scheduler_->SetInputHold(odometry_, zoh).ok());
+  EXPECT_EQ(scheduler_->hold(odometry_).config().primitive, HoldPrimitive::kZoh);
+  EXPECT_FALSE(scheduler_->SetInputHold(lines_, zoh).ok());  // not an input
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(0), 0, Eigen::Vector2d(1.0, 0.0)).ok());
+  const Status late = scheduler_->SetInputHold(odometry_, HoldOptions());
+  EXPECT_FALSE(late.ok());
+  EXPECT_THAT(late.message(), HasSubstr("before its first sample"));
+  EXPECT_EQ(scheduler_->hold(odometry_).config().primitive, HoldPrimitive::kZoh);
+}
+
+TEST_F(MultirateSchedulerTest, ARaisedLagKeepsTheClockFromPassingASlowInput) {
+  options_.set_max_lag_s(0.5);
+  Make(options_);
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(0), 0, Eigen::Vector2d(1.0, 0.0)).ok());
+  scheduler_->RaiseMaxLag(Duration::Seconds(2.0));
+  scheduler_->RaiseMaxLag(Duration::Seconds(1.0));  // never lowered
+  EXPECT_EQ(scheduler_->max_lag(), Duration::Seconds(2.0));
+  // The data clock at 1.5 s: with the 0.5 s lag the filter would be predicted to 1.0 s and
+  // an input stamped 0.8 s (known only now, as a pose increment is) would be late.
+  scheduler_->AdvanceTo(Ms(1500));
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(800), 1, Eigen::Vector2d(2.0, 0.0)).ok());
+  EXPECT_EQ(scheduler_->stats().streams[odometry_].late_held, 0u);
+  scheduler_->AdvanceTo(Ms(3000));
+  EXPECT_EQ(*scheduler_->filter_time(), Ms(1000));
+}
+
 TEST_F(MultirateSchedulerTest, AScanDoesNotWaitForItsOwnStreamsNextSample) {
   options_.set_max_lag_s(10.0);
   options_.set_streams_in_order(true);

@@ -11,3 +11,7 @@ mrslam_add_test(carmen_writer_test SOURCES carmen_writer_test.cc
 # --- engineer lines: CARMEN reader ---
 mrslam_add_test(carmen_reader_test SOURCES carmen_reader_test.cc DEPS mrslam::carmen)
 # --- end engineer lines ---
+
+# --- lead: the one way in for logs ---
+mrslam_add_test(sensor_log_test SOURCES sensor_log_test.cc DEPS mrslam::sensor_log mrslam::recording)
+# --- end lead ---

@@ -1,0 +1,134 @@
+#include "common/io/sensor_log.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "common/io/recording.h"
+
+namespace mrslam {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/sensor_log_test_" + name;
+}
+
+// A CARMEN log with ODOM lines at the given stamps and a 3-beam FLASER line every 0.25 s,
+// each with an odometry pose that says where the robot was at the scan (x = stamp).
+std::string WriteCarmen(const std::string& name, const std::vector<double>& odom_stamps) {
+  const std::string path = TempPath(name);
+  std::ofstream out(path);
+  out << "# test log\n";
+  std::vector<std::pair<double, std::string>> lines;
+  for (double t : odom_stamps) {
+    std::ostringstream l;
+    l << "ODOM " << t << " 0 0 0 0 0 " << t << " host " << t;
+    lines.push_back({t, l.str()});
+  }
+  for (double t = 0.1; t < 2.0; t += 0.25) {
+    std::ostringstream l;
+    l << "FLASER 3 1.0 2.0 3.0 " << t << " 0 0 " << t << " 0 0 " << t << " host " << t;
+    lines.push_back({t + 1e-6, l.str()});
+  }
+  std::sort(lines.begin(), lines.end());
+  for (const auto& l : lines) out << l.second << "\n";
+  return path;
+}
+
+TEST(SensorLogTest, RegularOdomLinesAreTheOdometry) {
+  std::vector<double> stamps;
+  for (int k = 0; k < 20; ++k) stamps.push_back(0.1 * k);
+  SensorLog log;
+  std::ostringstream summary;
+  ASSERT_TRUE(LoadSensorLog(WriteCarmen("regular.clf", stamps), &log, &summary).ok());
+  EXPECT_EQ(log.odometry.size(), 20u);
+  EXPECT_EQ(log.scans.size(), 8u);
+  ASSERT_EQ(log.scan_odometry.size(), log.scans.size());
+  EXPECT_NEAR(log.scan_odometry[1].x, 0.35, 1e-9);
+  EXPECT_NE(summary.str().find("odometry: the 20 ODOM lines"), std::string::npos) << summary.str();
+}
+
+TEST(SensorLogTest, BunchedOdomStampsGiveWayToTheLaserLinesPoses) {
+  // Pairs of ODOM lines a millisecond apart, as intel.clf's logger wrote them.
+  std::vector<double> stamps;
+  for (int k = 0; k < 10; ++k) {
+    stamps.push_back(0.2 * k);
+    stamps.push_back(0.2 * k + 0.001);
+  }
+  const std::string path = WriteCarmen("bunched.clf", stamps);
+  SensorLog log;
+  std::ostringstream summary;
+  ASSERT_TRUE(LoadSensorLog(path, &log, &summary).ok());
+  ASSERT_EQ(log.odometry.size(), log.scans.size());
+  for (size_t i = 0; i < log.scans.size(); ++i) {
+    EXPECT_EQ(log.odometry[i].stamp, log.scans[i].stamp);
+    ASSERT_TRUE(log.odometry[i].odom_from_robot.has_value());
+    EXPECT_NEAR(log.odometry[i].odom_from_robot->x, log.scans[i].stamp.seconds(), 1e-6);
+  }
+  EXPECT_NE(summary.str().find("bunched"), std::string::npos) << summary.str();
+
+  // Asked for the ODOM lines (mrslam holds evaluates the encoder stream as logged).
+  SensorLogOptions odom_lines;
+  odom_lines.carmen_odometry = CarmenOdometry::kOdomLines;
+  ASSERT_TRUE(LoadSensorLog(path, odom_lines, &log).ok());
+  EXPECT_EQ(log.odometry.size(), 20u);
+  EXPECT_TRUE(BunchedStamps(log.odometry));
+}
+
+TEST(SensorLogTest, ALogWithoutOdomLinesHasTheLaserLinesPoses) {
+  SensorLog log;
+  std::ostringstream summary;
+  ASSERT_TRUE(LoadSensorLog(WriteCarmen("no_odom.clf", {}), &log, &summary).ok());
+  EXPECT_EQ(log.odometry.size(), log.scans.size());
+  EXPECT_NE(summary.str().find("no ODOM lines"), std::string::npos) << summary.str();
+}
+
+TEST(SensorLogTest, ARecordingGivesItsOdometryGyroAndScansInStampOrder) {
+  const std::string path = TempPath("run.rec");
+  {
+    std::unique_ptr<RecordingWriter> writer;
+    ASSERT_TRUE(RecordingWriter::Open(path, io::RecordingHeader(), &writer).ok());
+    // Arrival order is not stamp order: the gyro sample at 0.05 s came last.
+    OdometrySample o;
+    o.stamp = Time::FromSeconds(0.1);
+    o.wheel_speeds = Eigen::Vector2d(0.2, 0.3);
+    ASSERT_TRUE(writer->Write(MakeRecordedSample(o)).ok());
+    LaserScan scan;
+    scan.stamp = Time::FromSeconds(0.1);
+    scan.angle_increment = 0.01;
+    scan.range_max = 10;
+    scan.ranges = {1.0f, 2.0f};
+    ASSERT_TRUE(writer->Write(MakeRecordedSample(scan)).ok());
+    YawRateSample gyro;
+    gyro.stamp = Time::FromSeconds(0.05);
+    gyro.yaw_rate = 0.2;
+    ASSERT_TRUE(writer->Write(MakeRecordedSample(gyro)).ok());
+    ASSERT_TRUE(writer->Close().ok());
+  }
+  SensorLog log;
+  ASSERT_TRUE(LoadSensorLog(path, &log).ok());
+  ASSERT_EQ(log.odometry.size(), 1u);
+  ASSERT_EQ(log.gyro.size(), 1u);
+  ASSERT_EQ(log.scans.size(), 1u);
+  EXPECT_TRUE(log.odometry[0].wheel_speeds.has_value());
+  EXPECT_TRUE(log.scan_odometry.empty());
+  const std::vector<SensorEvent> events = MergeByStamp(log);
+  ASSERT_EQ(events.size(), 3u);
+  EXPECT_EQ(events[0].kind, SensorEvent::Kind::kGyro);
+  EXPECT_EQ(events[1].kind, SensorEvent::Kind::kOdometry);  // inputs before a scan at a tie
+  EXPECT_EQ(events[2].kind, SensorEvent::Kind::kScan);
+}
+
+TEST(SensorLogTest, AnUnreadableOrEmptyFileIsAnError) {
+  SensorLog log;
+  EXPECT_FALSE(LoadSensorLog(TempPath("missing.clf"), &log).ok());
+  std::ofstream(TempPath("empty.clf")) << "# nothing\n";
+  EXPECT_FALSE(LoadSensorLog(TempPath("empty.clf"), &log).ok());
+}
+
+}  // namespace
+}  // namespace mrslam
