@@ -131,8 +131,10 @@ MultirateScheduler::Admission MultirateScheduler::Admit(
        << ": dropped";
   } else if (input && holds_[streams_[stream].input_index].AddSample(stamp, *input).ok()) {
     // The steps before the filter time were taken without it, but the hold extrapolates
-    // the steps to come from it: better than dropping the newest thing known.
-    ++s.late_held;
+    // the steps to come from it: better than dropping the newest thing known. At the
+    // filter time itself no step was taken without it (a measurement at that stamp came
+    // first, ON_ARRIVAL): the calls are those of the ordered run, so it is not late.
+    ++(stamp == *filter_time_ ? s.dispatched : s.late_held);
     return Admission::kTakenByHold;
   } else {
     ++s.late;

@@ -33,7 +33,8 @@
 // refused with a Status that says so and counted in stats().streams[id].late. A late input
 // still enters its hold if it is newer than the hold's newest sample (counted as
 // late_held): the steps already taken are not redone, the steps to come extrapolate from
-// it. A sample after the filter time that arrives after its stamp was released is still
+// it. (An input stamped at the filter time itself, behind a measurement of that stamp
+// fused ON_ARRIVAL, missed no step: it enters its hold and is not counted late.) A sample after the filter time that arrives after its stamp was released is still
 // fused, in order. Duplicates (same key) are dropped and counted.
 //
 // No I/O, no clock: data time comes in with the samples and AdvanceTo. This class is

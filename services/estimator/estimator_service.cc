@@ -239,6 +239,11 @@ void EstimatorService::OnOdometry(const mrslam_WheelOdometry& msg) {
     warnings_.Warn("bad odometry", "dropped odometry: " + status.message());
     return;
   }
+  arrived_.push_back({sample.stamp, Arrival::kOdometry, std::move(sample)});
+}
+
+void EstimatorService::FuseOdometry(const OdometrySample& sample) {
+  Status status;
   if (!estimator_ && resume_from_) {
     monitor_.OnSample(kOdometry, sample.stamp);
     if (sample.odom_from_robot) latest_odometry_ = sample;
@@ -270,9 +275,13 @@ void EstimatorService::OnGyro(const mrslam_YawRate& msg) {
     warnings_.Warn("bad gyro", "dropped gyro: " + status.message());
     return;
   }
+  arrived_.push_back({sample.stamp, Arrival::kGyro, sample});
+}
+
+void EstimatorService::FuseGyro(const YawRateSample& sample) {
   if (!AcceptStamp(kGyro, sample.stamp)) return;
   monitor_.OnSample(kGyro, sample.stamp);
-  status = Timed([&] { return estimator_->AddGyro(sample); });
+  const Status status = Timed([&] { return estimator_->AddGyro(sample); });
   if (!status.ok()) {
     monitor_.OnLate(kGyro);
     warnings_.Warn("gyro refused", "gyro: " + status.message());
@@ -287,12 +296,13 @@ void EstimatorService::OnLines(const mrslam_LineScan& msg) {
     warnings_.Warn("bad lines", "dropped lines: " + status.message());
     return;
   }
+  arrived_.push_back({lines.stamp, Arrival::kLines, std::move(lines)});
+}
+
+void EstimatorService::FuseLines(LineScan lines) {
   if (!AcceptStamp(kLines, lines.stamp)) return;
   monitor_.OnSample(kLines, lines.stamp);
-  // The scan may be waiting in its reader behind these lines (one wake of the waitset
-  // serves the readers in turn): give it first, so that the lines need not wait for it.
-  scan_reader_.Take([this](const mrslam_LaserScan& m, const dds_sample_info_t&) { OnScan(m); });
-  status = Timed([&] { return estimator_->AddLines(std::move(lines)); });
+  const Status status = Timed([&] { return estimator_->AddLines(std::move(lines)); });
   if (!status.ok()) {
     monitor_.OnLate(kLines);
     warnings_.Warn("lines refused", "lines: " + status.message());
@@ -318,10 +328,46 @@ void EstimatorService::OnScan(const mrslam_LaserScan& msg) {
     monitor_.OnDropped(kScan);  // the line extractor reports it; the lines go without it
     return;
   }
+  arrived_.push_back({scan.stamp, Arrival::kScan, std::move(scan)});
+}
+
+void EstimatorService::FuseScan(LaserScan scan) {
   monitor_.OnSample(kScan, scan.stamp);
   if (!estimator_) return;
   // Kept for its lines (SlamEstimator joins them); a repeated scan is not kept twice.
   (void)Timed([&] { return estimator_->AddLaserScan(std::move(scan)); });
+}
+
+void EstimatorService::FuseArrivals() {
+  // What arrived in one wake of the waitset, in stamp order, inputs before measurements
+  // and the clock first at a tie: the order the acquisition publishes in and `mrslam
+  // slam` feeds in. The waitset hands the readers over in no set order, so a scan's lines
+  // would otherwise, once in a while, be fused before the odometry sample that came with
+  // them, and the run would part from the offline one.
+  std::stable_sort(arrived_.begin(), arrived_.end(), [](const Arrival& a, const Arrival& b) {
+    return a.stamp != b.stamp ? a.stamp < b.stamp : a.kind < b.kind;
+  });
+  std::vector<Arrival> batch;
+  batch.swap(arrived_);
+  for (Arrival& a : batch) {
+    switch (a.kind) {
+      case Arrival::kClock:
+        Advance(a.stamp);
+        break;
+      case Arrival::kOdometry:
+        FuseOdometry(std::get<OdometrySample>(a.sample));
+        break;
+      case Arrival::kGyro:
+        FuseGyro(std::get<YawRateSample>(a.sample));
+        break;
+      case Arrival::kScan:
+        FuseScan(std::move(std::get<LaserScan>(a.sample)));
+        break;
+      case Arrival::kLines:
+        FuseLines(std::move(std::get<LineScan>(a.sample)));
+        break;
+    }
+  }
 }
 
 void EstimatorService::OnClock(const mrslam_Clock& msg) {
@@ -331,7 +377,7 @@ void EstimatorService::OnClock(const mrslam_Clock& msg) {
     return;
   }
   monitor_.OnSample(kClock, tick.stamp);
-  Advance(tick.stamp);
+  arrived_.push_back({tick.stamp, Arrival::kClock, tick});
 }
 
 void EstimatorService::OnMap(const mrslam_LineMap& msg) {
@@ -429,6 +475,7 @@ void EstimatorService::PublishHealth(bool force) {
 
 void EstimatorService::SpinOnce(Duration timeout) {
   reactor_.WaitAndDispatch(timeout);
+  FuseArrivals();
   if (options_.time_source() == EstimatorServiceOptions::SYSTEM_CLOCK && estimator_) {
     const Time now = WallClockNow();
     data_time_ = now;
@@ -463,9 +510,14 @@ void EstimatorService::Run() {
   if (!options_.checkpoint_file().empty() && last_pose_) SaveCheckpoint(*last_pose_);
   if (estimator_) {
     const SlamEstimator::JoinStats& join = estimator_->join_stats();
+    uint64_t late = 0;
+    for (const MultirateScheduler::StreamStats& st : estimator_->scheduler().stats().streams) {
+      late += st.late;
+    }
     spdlog::info("published {} poses and map version {}; {} line scans fused with their raw "
-                 "scan, {} without ({} waited for it)",
-                 poses_published_, map_version_, join.with_scan, join.without_scan, join.waited);
+                 "scan, {} without ({} waited for it); inputs_late_held {}, late {}",
+                 poses_published_, map_version_, join.with_scan, join.without_scan, join.waited,
+                 LateHeldInputs(estimator_->scheduler().stats()), late);
   }
   HealthReport report;
   report.state = ServiceState::kStopping;

@@ -6,6 +6,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <variant>
+#include <vector>
 
 #include "common/dds/participant.h"
 #include "common/dds/reactor.h"
@@ -48,6 +50,11 @@ class EstimatorService {
   void OnGyro(const mrslam_YawRate& msg);
   void OnLines(const mrslam_LineScan& msg);
   void OnScan(const mrslam_LaserScan& msg);
+  void FuseArrivals();
+  void FuseOdometry(const OdometrySample& sample);
+  void FuseGyro(const YawRateSample& sample);
+  void FuseScan(LaserScan scan);
+  void FuseLines(LineScan lines);
   // Runs a call on the estimator; when it fused a line scan, its duration is the scan's
   // compute (health: latency and update_time_ms_p50).
   Status Timed(const std::function<Status()>& call);
@@ -88,6 +95,15 @@ class EstimatorService {
   dds::Reactor reactor_;
   HealthPublisher health_;
   RateLimitedLog warnings_;
+
+  // The samples of one wake of the waitset, converted, until FuseArrivals.
+  struct Arrival {
+    enum Kind { kClock, kOdometry, kGyro, kScan, kLines };  // the order at equal stamps
+    Time stamp;
+    Kind kind;
+    std::variant<ClockTick, OdometrySample, YawRateSample, LaserScan, LineScan> sample;
+  };
+  std::vector<Arrival> arrived_;
 
   std::unique_ptr<SlamEstimator> estimator_;
   InputMonitor monitor_;

@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# Live accuracy: a whole log through the services (acquisition, line extractor and
+# estimator as processes on loopback, the shipped deploy/config/*.pbtxt, the estimator in
+# its deployed release mode) and, on the same input, through `mrslam slam --config
+# deploy/config/fastslam.pbtxt` (the README's offline command); the relations error of
+# each, seed by seed, then the mean, median and worst of both and their ratio.
+#
+#   deploy/live_eval.sh LOG [--rate X] [--seeds N] [--first-seed S] [--relations FILE]
+#                       [--sensor-mount X Y YAW] [--domain D] [--out DIR] [--no-build]
+#
+# LOG is a CARMEN log or a recording; its relations default to LOG with the extension
+# .relations. --rate 10 (default) replays ten times faster than real time: intel.clf
+# (2691 s) takes about 4.5 minutes a seed. --sensor-mount evaluates the path of a mounted
+# sensor (fr079: 0.04 0 0, the frame its relations appear to be in). Every process is
+# stopped by PID when the script ends, however it ends.
+set -euo pipefail
+script=$(realpath "$0")
+
+usage() { sed -n '2,15p' "$script"; }
+[[ $# -ge 1 ]] || { usage >&2; exit 2; }
+log=$1; shift
+rate=10; seeds=10; first=1; relations=""; mount=(); domain=61; out=""; build=1
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --rate) rate="$2"; shift ;;
+    --seeds) seeds="$2"; shift ;;
+    --first-seed) first="$2"; shift ;;
+    --relations) relations="$2"; shift ;;
+    --sensor-mount) mount=(--sensor-mount "$2" "$3" "$4"); shift 3 ;;
+    --domain) domain="$2"; shift ;;
+    --out) out="$2"; shift ;;
+    --no-build) build=0 ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "live_eval.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+[[ -f "$log" ]] || { echo "live_eval.sh: no log $log" >&2; exit 2; }
+[[ -n "$relations" ]] || relations="${log%.*}.relations"
+[[ -f "$relations" ]] || { echo "live_eval.sh: no relations $relations (--relations)" >&2; exit 2; }
+# Paths as given, from the caller's directory; then to the repository root.
+log=$(realpath "$log"); relations=$(realpath "$relations")
+[[ -z "$out" ]] || { mkdir -p "$out"; out=$(realpath "$out"); }
+cd "$(dirname "$script")/.."
+[[ "$seeds" =~ ^[1-9][0-9]*$ && "$first" =~ ^[0-9]+$ ]] ||
+  { echo "live_eval.sh: --seeds and --first-seed take whole numbers" >&2; exit 2; }
+source=carmen
+[[ "$log" == *.rec ]] && source=recording
+
+if [[ $build -eq 1 ]]; then
+  deploy/install-deps.sh
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build build -j"$(nproc)" --target mrslam mrslam-acquisition mrslam-line-extractor \
+    mrslam-estimator >/dev/null
+fi
+bin=build/bin
+[[ -n "$out" ]] || out=$(mktemp -d /tmp/live_eval.XXXXXX)
+mkdir -p "$out"
+
+pids=()
+cleanup() { for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done; }
+trap cleanup EXIT
+
+# The translational relations error (m) of a trajectory.
+relations_error() {
+  "$bin/mrslam" eval --trajectory "$1" --relations "$relations" "${mount[@]}" 2>/dev/null |
+    awk '$1 == "translation_m" { print $2 }'
+}
+
+# Runs the services over the log with filter seed $1; the best path lands in $2.
+run_services() {
+  local seed=$1 trajectory=$2 logs=$out/logs.$1
+  mkdir -p "$logs"
+  local common=(--domain "$domain" --set "estimator.fastslam.seed=$seed")
+  "$bin/mrslam-line-extractor" --config deploy/config/line_extractor.pbtxt --domain "$domain" \
+    >"$logs/mrslam-line-extractor.log" 2>&1 &
+  pids+=($!); local extractor=$!
+  "$bin/mrslam-estimator" --config deploy/config/estimator.pbtxt "${common[@]}" \
+    --trajectory "$trajectory" >"$logs/mrslam-estimator.log" 2>&1 &
+  pids+=($!); local estimator=$!
+  sleep 1
+  "$bin/mrslam-acquisition" --config deploy/config/acquisition.pbtxt --domain "$domain" \
+    "$source:$log" --rate "$rate" >"$logs/mrslam-acquisition.log" 2>&1 &
+  pids+=($!)
+  wait $! || echo "live_eval.sh: the acquisition failed (seed $seed; $logs)" >&2
+  kill -INT "$estimator" "$extractor" 2>/dev/null || true
+  for _ in $(seq 300); do kill -0 "$estimator" 2>/dev/null || break; sleep 0.1; done
+  wait "$estimator" 2>/dev/null || echo "live_eval.sh: the estimator failed (seed $seed; $logs)" >&2
+  wait "$extractor" 2>/dev/null || true
+  pids=()
+}
+
+echo "live_eval.sh: $log, relations $relations, services at ${rate}x, seeds $first..$((first + seeds - 1)), outputs in $out"
+printf '%-6s %-14s %-14s %s\n' seed "services (m)" "offline (m)" "services: inputs late into the hold, lines without their scan"
+live_all=(); offline_all=()
+for ((seed = first; seed < first + seeds; ++seed)); do
+  run_services "$seed" "$out/live.$seed.txt"
+  "$bin/mrslam" slam --log "$log" --config deploy/config/fastslam.pbtxt --seed "$seed" --quiet \
+    --trajectory "$out/offline.$seed.txt"
+  live=$(relations_error "$out/live.$seed.txt"); live=${live:-nan}
+  offline=$(relations_error "$out/offline.$seed.txt"); offline=${offline:-nan}
+  live_all+=("$live"); offline_all+=("$offline")
+  late=$(grep -o 'inputs_late_held [0-9]*' "$out/logs.$seed/mrslam-estimator.log" | awk '{print $2}')
+  without=$(grep -o '[0-9]* without (' "$out/logs.$seed/mrslam-estimator.log" | awk '{print $1}')
+  printf '%-6s %-14s %-14s %s, %s\n' "$seed" "$live" "$offline" "${late:-?}" "${without:-?}"
+done
+summary() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1; s += $1 } END {
+  printf "mean %.4f  median %.4f  worst %.4f", s / NR, (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2), v[NR] }'; }
+echo "services: $(summary "${live_all[@]}")"
+echo "offline:  $(summary "${offline_all[@]}")"
+ratio=$(paste <(printf '%s\n' "${live_all[@]}") <(printf '%s\n' "${offline_all[@]}") |
+  awk '{ l += $1; o += $2 } END { if (o > 0) printf "%.3f", l / o; else print "nan" }')
+echo "services / offline mean: $ratio (goal: within 10 %)"
