@@ -12,7 +12,8 @@
 # .relations. --rate 10 (default) replays ten times faster than real time: intel.clf
 # (2691 s) takes about 4.5 minutes a seed. --sensor-mount evaluates the path of a mounted
 # sensor (fr079: 0.04 0 0, the frame its relations appear to be in). Every process is
-# stopped by PID when the script ends, however it ends.
+# stopped by PID when the script ends, however it ends. MRSLAM_BIN=DIR runs the binaries in
+# DIR instead of build/bin.
 set -euo pipefail
 script=$(realpath "$0")
 
@@ -53,7 +54,7 @@ if [[ $build -eq 1 ]]; then
   cmake --build build -j"$(nproc)" --target mrslam mrslam-acquisition mrslam-line-extractor \
     mrslam-estimator >/dev/null
 fi
-bin=build/bin
+bin=${MRSLAM_BIN:-build/bin}  # MRSLAM_BIN: binaries elsewhere (a copy, while build/ changes)
 [[ -n "$out" ]] || out=$(mktemp -d /tmp/live_eval.XXXXXX)
 mkdir -p "$out"
 

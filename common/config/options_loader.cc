@@ -135,9 +135,16 @@ void Validate(const Message& message, const std::string& prefix,
       Validate(r->GetMessage(message, f), path, problems);
     } else if (IsNumeric(f)) {
       CheckNumber(path, NumericValue(message, r, f, -1), o, problems);
-    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_STRING &&
-               o.GetExtension(config::non_empty) && r->GetString(message, f).empty()) {
-      problems->push_back(path + ": must not be empty");
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_STRING) {
+      const std::string value = r->GetString(message, f);
+      if (o.GetExtension(config::non_empty) && value.empty()) {
+        problems->push_back(path + ": must not be empty");
+      }
+      if (o.HasExtension(config::max_length) && value.size() > o.GetExtension(config::max_length)) {
+        problems->push_back(path + ": \"" + value + "\" is " + std::to_string(value.size()) +
+                            " characters, above the maximum length " +
+                            std::to_string(o.GetExtension(config::max_length)));
+      }
     }
   }
 }

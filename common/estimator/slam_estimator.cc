@@ -87,6 +87,7 @@ Status SlamEstimator::UseIncrements(bool increments) {
 Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
   if (!first_odometry_pose_ && odometry.odom_from_robot) {
     first_odometry_pose_ = odometry.odom_from_robot;
+    ReleaseLinesBeforeOdometry();
   }
   if (!increments_) {
     // AUTO settles at the first sample that says how the robot moved: its speeds, or the
@@ -105,7 +106,10 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
     const Status set = UseIncrements(!speeds);
     if (!set.ok()) return set;
     // The pose that the first increment starts from.
-    if (first_pose_sample_) (void)odometry_velocity_.Add(*first_pose_sample_);
+    if (first_pose_sample_) {
+      (void)odometry_velocity_.Add(*first_pose_sample_);
+      if (*increments_) scheduler_->SetWatermark(odometry_stream_, first_pose_sample_->stamp);
+    }
   }
   OdometrySample sample = odometry;
   if (*increments_) {
@@ -117,20 +121,27 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
     sample.wheel_speeds.reset();  // the increment of the poses, not the speeds
     sample.velocity.reset();
   }
+  const bool newer = !newest_odometry_stamp_ || odometry.stamp > *newest_odometry_stamp_;
   Status why;
   const std::optional<VelocitySample> v = odometry_velocity_.Add(sample, &why);
   if (!v) {
-    // The first pose-only sample is not a refusal: it is the start of the differences.
-    if (!why.ok()) {
-      ++refused_odometry_;
-    } else {
+    ++refused_odometry_;
+    // The first pose, or the first after a pause: where the next increment starts, which
+    // is stamped there (INCREMENTS), so nothing before it will come.
+    if (newer && *increments_) {
       newest_odometry_stamp_ = odometry.stamp;
+      scheduler_->SetWatermark(odometry_stream_, odometry.stamp);
     }
     return why;
   }
   const Status added = scheduler_->AddInput(odometry_stream_, v->stamp, odometry.seq, v->v_w);
-  if (added.ok() && (!newest_odometry_stamp_ || odometry.stamp > *newest_odometry_stamp_)) {
+  if (added.ok() && newer) {
     newest_odometry_stamp_ = odometry.stamp;
+    // A velocity from poses is stamped before its sample came (at its interval's start or
+    // middle): the next one is stamped after this sample's own stamp. An ON_ARRIVAL line
+    // scan waits for that, so that it is fused with the motion up to its stamp, as in the
+    // ordered (offline) run, not with the last interval's motion extrapolated.
+    if (v->stamp < odometry.stamp) scheduler_->SetWatermark(odometry_stream_, odometry.stamp);
   }
   return added;
 }
@@ -155,6 +166,20 @@ Status SlamEstimator::AddLaserScan(LaserScan scan) {
 }
 
 Status SlamEstimator::AddLines(LineScan lines) {
+  if (options_.initial_pose_from_odometry() && !first_odometry_pose_ &&
+      !filter_->initialized()) {
+    // The map frame is the odometry frame, which no sample has given yet: the lines wait
+    // for the first odometry pose, so that live (lines fused on arrival) and offline
+    // (lines waiting for the odometry to pass them) start in the same frame whichever
+    // comes first. fr079.clf's first scan comes 10 ms before its first ODOM line.
+    ++join_stats_.waited_for_odometry;
+    before_odometry_.push_back(std::move(lines));
+    if (before_odometry_.size() > kMaxKeptScans) {
+      before_odometry_.pop_front();
+      ++join_stats_.dropped_before_odometry;
+    }
+    return Status::Ok();
+  }
   if (waiting_lines_) ReleaseWaitingLines();  // newer lines came: their scan was lost
   const bool scan_may_come =
       scans_added_ > 0 && (scans_.empty() || scans_.back().stamp < lines.stamp);
@@ -168,6 +193,12 @@ Status SlamEstimator::AddLines(LineScan lines) {
 
 Status SlamEstimator::AdmitLines(LineScan lines) {
   return scheduler_->AddMeasurement(lines_stream_, std::move(lines));
+}
+
+void SlamEstimator::ReleaseLinesBeforeOdometry() {
+  std::deque<LineScan> lines;
+  lines.swap(before_odometry_);
+  for (LineScan& l : lines) (void)AddLines(std::move(l));
 }
 
 void SlamEstimator::ReleaseWaitingLines() {
@@ -192,6 +223,12 @@ void SlamEstimator::AdvanceTo(Time now) {
 }
 
 void SlamEstimator::Flush() {
+  if (!before_odometry_.empty()) {
+    first_odometry_pose_.reset();  // none came: they start at the initial pose
+    std::deque<LineScan> lines;
+    lines.swap(before_odometry_);
+    for (LineScan& l : lines) (void)AdmitLines(std::move(l));
+  }
   if (waiting_lines_) ReleaseWaitingLines();
   scheduler_->Flush();
 }

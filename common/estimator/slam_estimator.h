@@ -46,6 +46,10 @@ class SlamEstimator : private MultirateFilter {
     uint64_t with_scan = 0;     // fused with the scan they were extracted from
     uint64_t without_scan = 0;  // fused without: no scan came, or it came too late
     uint64_t waited = 0;        // came before their scan and waited for it (data time)
+    // Came before the first odometry pose (initial_pose_from_odometry) and waited for it;
+    // of those, dropped because too many waited.
+    uint64_t waited_for_odometry = 0;
+    uint64_t dropped_before_odometry = 0;
   };
 
   // `known_map` is required for MCL; for FastSLAM it is the map to start from (a resumed
@@ -101,6 +105,8 @@ class SlamEstimator : private MultirateFilter {
   Status AdmitLines(LineScan lines);
   // Admits the lines waiting for their scan, if any.
   void ReleaseWaitingLines();
+  // The lines that came before the first odometry pose, now that it came.
+  void ReleaseLinesBeforeOdometry();
 
   EstimatorOptions options_;
   std::unique_ptr<slam::FastSlam> filter_;
@@ -119,6 +125,7 @@ class SlamEstimator : private MultirateFilter {
   UpdateCallback on_update_;
   uint64_t pose_seq_ = 0;
   uint64_t refused_odometry_ = 0;
+  std::deque<LineScan> before_odometry_;  // lines before the first odometry pose
   std::optional<Pose2D> first_odometry_pose_;
   // Raw scans (AddLaserScan), oldest first, until their lines are fused.
   std::deque<LaserScan> scans_;

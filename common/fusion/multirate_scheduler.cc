@@ -110,6 +110,24 @@ void MultirateScheduler::RaiseMaxLag(Duration lag) {
   if (lag > max_lag_) max_lag_ = lag;
 }
 
+void MultirateScheduler::SetWatermark(int stream, Time until) {
+  MRSLAM_CHECK(stream >= 0 && stream < static_cast<int>(streams_.size()));
+  MRSLAM_CHECK(streams_[stream].is_input);
+  std::optional<Time>& w = streams_[stream].watermark;
+  if (w && until <= *w) return;
+  w = until;
+  if (!first_seen_) first_seen_ = until;
+  if (!newest_seen_ || until > *newest_seen_) newest_seen_ = until;
+  Dispatch();
+}
+
+bool MultirateScheduler::WatermarksReach(Time t) const {
+  for (const Stream& s : streams_) {
+    if (s.is_input && s.watermark && *s.watermark < t) return false;
+  }
+  return true;
+}
+
 const Hold& MultirateScheduler::hold(int stream) const {
   MRSLAM_CHECK(stream >= 0 && stream < static_cast<int>(streams_.size()));
   MRSLAM_CHECK(streams_[stream].is_input);
@@ -219,14 +237,17 @@ void MultirateScheduler::Flush() {
 
 bool MultirateScheduler::Released(Time t, int stream) const {
   if (flushed_until_ && t <= *flushed_until_) return true;
-  if (released_until_ && t <= *released_until_) return true;
   if (newest_seen_ && t <= *newest_seen_ - max_lag_) return true;
+  if (released_until_ && t <= *released_until_ && WatermarksReach(t)) return true;
   if (!options_.streams_in_order() || stats_.streams.empty()) return false;
   // Nothing that sorts before (t, stream) can still come from an in-order stream that has
   // delivered something after it. The sample's own stream has (the sample itself: its next
   // one sorts after it); another stream must have passed t, or reached t with a larger id.
   for (int id = 0; id < static_cast<int>(stats_.streams.size()); ++id) {
     if (id == stream) continue;
+    // Up to its watermark a stream has nothing more to say that would change the calls.
+    const std::optional<Time>& watermark = streams_[id].watermark;
+    if (watermark && *watermark >= t) continue;
     const std::optional<Time>& last = stats_.streams[id].last_stamp;
     if (!last) {
       // Not heard from since the start: waited on only during the grace period.

@@ -24,8 +24,9 @@
 //
 // measurement_release ON_ARRIVAL (live): a measurement releases everything up to its own
 // stamp as it arrives, so it is fused at once, the inputs extrapolated by their holds to
-// its stamp, instead of waiting for every input to pass it. Offline (samples in stamp
-// order) this gives the same calls as WHEN_ORDERED.
+// its stamp, instead of waiting for every input to pass it; only an input whose samples
+// are stamped before they are known (SetWatermark) is waited for, up to the stamp. With
+// samples in stamp order this gives the same calls as WHEN_ORDERED.
 //
 // Late-sample policy. A sample whose key is not after the last dispatched one (the filter
 // has already passed its stamp) cannot be fused: no history is kept for re-fusion (a late
@@ -97,6 +98,14 @@ class MultirateScheduler {
   // Raises max_lag_s (never lowers it): for an input whose samples are known only some
   // time after their stamp (a pose increment, at the end of its interval).
   void RaiseMaxLag(Duration lag);
+  // Input stream `stream` will deliver no sample stamped before `until` (its watermark).
+  // For an input whose samples are stamped before they can be known (a velocity from a
+  // pose increment, stamped at the start or the middle of its interval, known at its
+  // end): once a stream has a watermark, an ON_ARRIVAL measurement also waits for it to
+  // reach the measurement's stamp, and the in-order rule counts the stream as passed up to
+  // it. The calls stay those of the ordered run: a sample stamped at the watermark itself
+  // only enters the hold (filter_time), as no step ends before it. Never moves back.
+  void SetWatermark(int stream, Time until);
   Duration max_lag() const { return max_lag_; }
 
   // Queue one sample and dispatch whatever is released. The Status says why a sample was
@@ -135,6 +144,7 @@ class MultirateScheduler {
     bool is_input = false;
     int input_index = -1;
     int dimension = 0;
+    std::optional<Time> watermark;  // SetWatermark
   };
   // Orders the heap so that the smallest key is on top.
   static bool Later(const Event& a, const Event& b);
@@ -148,6 +158,8 @@ class MultirateScheduler {
                   const Eigen::Ref<const Eigen::VectorXd>* input, Status* why);
   // Whether everything that sorts before (t, stream) is known; stream -1 for a Ts tick at t.
   bool Released(Time t, int stream) const;
+  // Whether every input stream with a watermark has reached t.
+  bool WatermarksReach(Time t) const;
   // A sample of `stream` at `stamp` was taken: the stream's newest stamp and data time.
   void NoteStamp(int stream, Time stamp);
   void Dispatch();

@@ -466,6 +466,8 @@ void EstimatorService::PublishHealth(bool force) {
                        static_cast<double>(estimator_->join_stats().with_scan)},
                       {"lines_without_scan",
                        static_cast<double>(estimator_->join_stats().without_scan)},
+                      {"lines_waited_for_odometry",
+                       static_cast<double>(estimator_->join_stats().waited_for_odometry)},
                       {"odometry_as_increments",
                        estimator_->odometry_as_increments().value_or(false) ? 1.0 : 0.0},
                       {"poses_published", static_cast<double>(poses_published_)}};

@@ -75,6 +75,16 @@ TEST_F(OptionsLoaderTest, EmptyRequiredStringIsRejected) {
   EXPECT_THAT(status.message(), HasSubstr("robot_id: must not be empty"));
 }
 
+TEST_F(OptionsLoaderTest, AStringOverItsMaximumLengthIsRejectedNamingTheLimit) {
+  const std::string id31(31, 'w');
+  EXPECT_TRUE(LoadOptionsFile(WriteFile("robot_id: \"" + id31 + "\"\n"), &options_).ok());
+  const Status status =
+      LoadOptionsFile(WriteFile("robot_id: \"" + id31 + "x\"\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("robot_id: \"" + id31 + "x\" is 32 characters, "
+                                          "above the maximum length 31"));
+}
+
 TEST_F(OptionsLoaderTest, UnknownFieldGivesLineAndColumn) {
   const std::string path = WriteFile("particles: 10\n  partcles: 3\n");
   const Status status = LoadOptionsFile(path, &options_);

@@ -215,6 +215,7 @@ ScanAndLines At(double seconds, uint64_t seq) {
 
 TEST(SlamEstimatorTest, LinesAreJoinedWithTheirScanByStampAndSeqWhateverComesFirst) {
   EstimatorOptions options = Noiseless();
+  options.set_initial_pose_from_odometry(false);  // no odometry in this test
   options.mutable_scheduler()->set_max_lag_s(0.5);
   options.set_scan_wait_s(0.2);
   Status status;
@@ -255,9 +256,31 @@ TEST(SlamEstimatorTest, LinesAreJoinedWithTheirScanByStampAndSeqWhateverComesFir
   EXPECT_EQ(estimator->scheduler().stats().streams[2].late, 0u);
 }
 
-TEST(SlamEstimatorTest, WithoutRawScansLinesAreFusedAtOnceAndAScanWaitMustFitTheLag) {
+TEST(SlamEstimatorTest, InTheOdometryFrameLinesBeforeTheFirstOdometryPoseWaitForIt) {
   Status status;
   auto estimator = SlamEstimator::Create(Noiseless(), nullptr, &status);
+  ASSERT_TRUE(estimator) << status.message();
+  int updates = 0;
+  estimator->SetUpdateCallback([&](const LineScan&, const slam::UpdateResult&) { ++updates; });
+  ASSERT_TRUE(estimator->AddLines(At(1.0, 0).lines).ok());
+  EXPECT_EQ(estimator->join_stats().waited_for_odometry, 1u);
+  EXPECT_FALSE(estimator->filter().initialized());
+  OdometrySample first;
+  first.stamp = Time::FromSeconds(1.01);
+  first.odom_from_robot = Pose2D(-3.0, 8.3, 3.1);
+  (void)estimator->AddOdometry(first);
+  estimator->Flush();
+  EXPECT_EQ(updates, 1);
+  // The map frame is the odometry's: the filter started at the first odometry pose.
+  EXPECT_NEAR(estimator->filter().Estimate().map_from_robot.x, -3.0, 0.05);
+  EXPECT_NEAR(estimator->filter().Estimate().map_from_robot.y, 8.3, 0.05);
+}
+
+TEST(SlamEstimatorTest, WithoutRawScansLinesAreFusedAtOnceAndAScanWaitMustFitTheLag) {
+  EstimatorOptions fresh = Noiseless();
+  fresh.set_initial_pose_from_odometry(false);
+  Status status;
+  auto estimator = SlamEstimator::Create(fresh, nullptr, &status);
   ASSERT_TRUE(estimator) << status.message();
   ASSERT_TRUE(estimator->AddLines(At(1.0, 0).lines).ok());
   EXPECT_EQ(estimator->join_stats().waited, 0u);
