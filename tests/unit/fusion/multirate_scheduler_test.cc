@@ -420,6 +420,37 @@ TEST_F(MultirateSchedulerTest, OnArrivalFusesAScanAtOnceThroughTheHolds) {
   EXPECT_EQ(scheduler_->stats().streams[lines_].late, 1u);
 }
 
+// Pose increments as the estimator feeds them: the velocity of [t0, t1] is stamped t0 (a ZOH
+// applies it over that interval) and known at t1, its raw sample's stamp.
+TEST_F(MultirateSchedulerTest, OnArrivalWaitsForAnInputWithAWatermarkToReachTheScan) {
+  options_.set_max_lag_s(5.0);
+  options_.set_prediction_period_s(1.0);
+  options_.set_measurement_release(SchedulerOptions::ON_ARRIVAL);
+  options_.mutable_input_hold()->set_primitive(HoldOptions::ZOH);
+  options_.mutable_input_hold()->set_order(0);
+  Make(options_);
+  // Raw samples at 0 and 0.2 s: the arc of [0, 0.2] at 1 m/s, known at 0.2 s.
+  scheduler_->SetWatermark(odometry_, Ms(0));
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(0), 1, Eigen::Vector2d(1.0, 0)).ok());
+  scheduler_->SetWatermark(odometry_, Ms(200));
+  // A scan at 0.3 s: the motion of [0.2, 0.3] is known only with the raw sample after it.
+  ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(300), 1)).ok());
+  EXPECT_EQ(scheduler_->stats().updates, 0u);
+  // The raw sample at 0.45 s brings the arc of [0.2, 0.45] at 3 m/s: now the scan is fused,
+  // with it, as the ordered run would.
+  ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(200), 2, Eigen::Vector2d(3.0, 0)).ok());
+  EXPECT_EQ(scheduler_->stats().updates, 0u);
+  scheduler_->SetWatermark(odometry_, Ms(450));
+  EXPECT_EQ(scheduler_->stats().updates, 1u);
+  const RecordingFilter::Call& step = filter_.calls[filter_.calls.size() - 2];
+  EXPECT_EQ(step.from, Ms(200));
+  EXPECT_EQ(step.to, Ms(300));
+  EXPECT_EQ(step.inputs[0].value(0), 3.0);
+  EXPECT_EQ(scheduler_->stats().streams[odometry_].late_held, 0u);
+  // Without the watermark's wait the scan would have taken [0.2, 0.3] at the 1 m/s of the
+  // interval before (what the deployed estimator did on fr079 before watermarks).
+}
+
 TEST_F(MultirateSchedulerTest, OnArrivalGivesTheOrderedCallsWhenSamplesComeInStampOrder) {
   SchedulerOptions options;
   options.set_max_lag_s(0.25);
