@@ -1,6 +1,8 @@
 #include "common/config/options_loader.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -86,24 +88,17 @@ double NumericValue(const Message& m, const Reflection* r, const FieldDescriptor
   }
 }
 
-void CheckNumber(const std::string& path, double value, const google::protobuf::FieldOptions& o,
+NumberLimits LimitsOf(const google::protobuf::FieldOptions& o) {
+  NumberLimits limits;
+  if (o.HasExtension(config::min)) limits.min = o.GetExtension(config::min);
+  if (o.HasExtension(config::max)) limits.max = o.GetExtension(config::max);
+  if (o.HasExtension(config::greater_than)) limits.greater_than = o.GetExtension(config::greater_than);
+  return limits;
+}
+
+void CheckNumber(const std::string& path, double value, const NumberLimits& limits,
                  std::vector<std::string>* problems) {
-  if (!std::isfinite(value)) {
-    problems->push_back(path + ": " + FormatNumber(value) + " is not a finite number");
-    return;
-  }
-  if (o.HasExtension(config::min) && value < o.GetExtension(config::min)) {
-    problems->push_back(path + ": " + FormatNumber(value) + " is below the minimum " +
-                        FormatNumber(o.GetExtension(config::min)));
-  }
-  if (o.HasExtension(config::max) && value > o.GetExtension(config::max)) {
-    problems->push_back(path + ": " + FormatNumber(value) + " is above the maximum " +
-                        FormatNumber(o.GetExtension(config::max)));
-  }
-  if (o.HasExtension(config::greater_than) && !(value > o.GetExtension(config::greater_than))) {
-    problems->push_back(path + ": " + FormatNumber(value) + " must be greater than " +
-                        FormatNumber(o.GetExtension(config::greater_than)));
-  }
+  for (const std::string& p : NumberProblems(value, limits)) problems->push_back(path + ": " + p);
 }
 
 void Validate(const Message& message, const std::string& prefix,
@@ -124,7 +119,7 @@ void Validate(const Message& message, const std::string& prefix,
         if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
           Validate(r->GetRepeatedMessage(message, f, k), item, problems);
         } else if (IsNumeric(f)) {
-          CheckNumber(item, NumericValue(message, r, f, k), o, problems);
+          CheckNumber(item, NumericValue(message, r, f, k), LimitsOf(o), problems);
         }
       }
       continue;
@@ -134,7 +129,7 @@ void Validate(const Message& message, const std::string& prefix,
       // .proto is caught by the first test that loads it.
       Validate(r->GetMessage(message, f), path, problems);
     } else if (IsNumeric(f)) {
-      CheckNumber(path, NumericValue(message, r, f, -1), o, problems);
+      CheckNumber(path, NumericValue(message, r, f, -1), LimitsOf(o), problems);
     } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_STRING) {
       const std::string value = r->GetString(message, f);
       if (o.GetExtension(config::non_empty) && value.empty()) {
@@ -218,6 +213,55 @@ std::string ProtoMessageHeader(const std::string& path) {
     if (line.rfind(key, 0) == 0) return line.substr(key.size());
   }
   return "";
+}
+
+std::vector<std::string> NumberProblems(double value, const NumberLimits& limits) {
+  if (!std::isfinite(value)) return {FormatNumber(value) + " is not a finite number"};
+  std::vector<std::string> problems;
+  if (limits.min && value < *limits.min) {
+    problems.push_back(FormatNumber(value) + " is below the minimum " + FormatNumber(*limits.min));
+  }
+  if (limits.max && value > *limits.max) {
+    problems.push_back(FormatNumber(value) + " is above the maximum " + FormatNumber(*limits.max));
+  }
+  if (limits.greater_than && !(value > *limits.greater_than)) {
+    problems.push_back(FormatNumber(value) + " must be greater than " +
+                       FormatNumber(*limits.greater_than));
+  }
+  return problems;
+}
+
+Status CheckNumber(const std::string& name, double value, const NumberLimits& limits) {
+  std::vector<std::string> problems;
+  CheckNumber(name, value, limits, &problems);
+  return problems.empty() ? Status::Ok() : Status::Error(problems.front());
+}
+
+std::optional<NumberLimits> FieldLimits(const google::protobuf::Descriptor& message,
+                                        const std::string& field_path) {
+  const google::protobuf::Descriptor* d = &message;
+  const FieldDescriptor* f = nullptr;
+  std::stringstream parts(field_path);
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    if (d == nullptr) return std::nullopt;
+    f = d->FindFieldByName(part);
+    if (f == nullptr) return std::nullopt;
+    d = f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE ? f->message_type() : nullptr;
+  }
+  if (f == nullptr || !IsNumeric(f)) return std::nullopt;
+  return LimitsOf(f->options());
+}
+
+std::optional<double> ParseNumber(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  // Out of range (1e999, or 1e-400 that underflows) is a value the user did not mean.
+  if (errno == ERANGE && (std::isinf(value) || value == 0.0)) return std::nullopt;
+  return value;
 }
 
 }  // namespace mrslam

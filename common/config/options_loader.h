@@ -7,6 +7,7 @@
 //   "breakpoints.lambda_deg: 120 is above the maximum 89"
 // Options are validated once, at start; a service refuses to run with a bad value.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,38 @@ std::vector<std::string> ValidateOptions(const google::protobuf::Message& option
 
 // ValidateOptions folded into a Status (problems joined by "; ").
 Status CheckOptions(const google::protobuf::Message& options);
+
+// The limits of a number, as the .proto declares them for a field ((mrslam.config.min),
+// ...), for a command-line flag: a tool's flags are checked with the fields' rule and
+// messages ("--period: nan is not a finite number", "--period: 0 must be greater than 0").
+struct NumberLimits {
+  std::optional<double> min, max, greater_than;
+  // [lo, hi]
+  static NumberLimits Between(double lo, double hi) {
+    NumberLimits l;
+    l.min = lo;
+    l.max = hi;
+    return l;
+  }
+  // (lo, hi]
+  static NumberLimits Above(double lo, double hi) {
+    NumberLimits l;
+    l.greater_than = lo;
+    l.max = hi;
+    return l;
+  }
+};
+Status CheckNumber(const std::string& name, double value, const NumberLimits& limits);
+// What is wrong with `value` ("nan is not a finite number", "0 must be greater than 0"), no
+// name in front; empty when it is within its limits.
+std::vector<std::string> NumberProblems(double value, const NumberLimits& limits);
+// The limits declared on the numeric field at `field_path` ("scheduler.prediction_period_s")
+// of `message`; nullopt when there is no such numeric field.
+std::optional<NumberLimits> FieldLimits(const google::protobuf::Descriptor& message,
+                                        const std::string& field_path);
+// The whole of `text` as a number ("nan" and "inf" included, for CheckNumber to refuse);
+// nullopt for anything else, or a value out of the range of a double (1e999, 1e-400).
+std::optional<double> ParseNumber(const std::string& text);
 
 }  // namespace mrslam
 

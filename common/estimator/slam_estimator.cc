@@ -12,6 +12,8 @@ namespace {
 // Raw scans kept for lines still to come: many laser periods of extraction delay or of
 // the scheduler's wait (a scan whose lines never come is dropped from the front).
 constexpr size_t kMaxKeptScans = 32;
+// Lines waiting for their scan: more than this and the scans have stopped coming here.
+constexpr size_t kMaxWaitingLines = 8;
 
 std::string StampText(Time t) {
   std::ostringstream os;
@@ -30,13 +32,6 @@ std::unique_ptr<SlamEstimator> SlamEstimator::Create(const EstimatorOptions& opt
                                                      const LineMap* known_map, Status* status) {
   *status = CheckOptions(options);
   if (!status->ok()) return nullptr;
-  if (options.scan_wait_s() >= options.scheduler().max_lag_s() && options.scan_wait_s() > 0) {
-    *status = Status::Error("scan_wait_s (" + std::to_string(options.scan_wait_s()) +
-                            ") must be below scheduler.max_lag_s (" +
-                            std::to_string(options.scheduler().max_lag_s()) +
-                            "): lines that waited that long for their scan would be late");
-    return nullptr;
-  }
   std::unique_ptr<SlamEstimator> e(new SlamEstimator(options));
   e->filter_ = slam::FastSlam::Create(options.fastslam(), known_map, status);
   if (!e->filter_) return nullptr;
@@ -85,6 +80,8 @@ Status SlamEstimator::UseIncrements(bool increments) {
 }
 
 Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
+  NoteDataTime(odometry.stamp);
+  ReleaseLinesAboutToBeLate();
   if (!first_odometry_pose_ && odometry.odom_from_robot) {
     first_odometry_pose_ = odometry.odom_from_robot;
     ReleaseLinesBeforeOdometry();
@@ -147,6 +144,8 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
 }
 
 Status SlamEstimator::AddGyro(const YawRateSample& gyro) {
+  NoteDataTime(gyro.stamp);
+  ReleaseLinesAboutToBeLate();
   Eigen::VectorXd rate(1);
   rate << gyro.yaw_rate;
   return scheduler_->AddInput(gyro_stream_, gyro.stamp, gyro.seq, rate);
@@ -158,10 +157,14 @@ Status SlamEstimator::AddLaserScan(LaserScan scan) {
                          " is not newer than the previous one: not kept");
   }
   ++scans_added_;
+  NoteDataTime(scan.stamp);
   scans_.push_back(std::move(scan));
   if (scans_.size() > kMaxKeptScans) scans_.pop_front();
-  // Lines waiting for a scan: theirs has come, or a newer one and theirs was lost.
-  if (waiting_lines_ && scans_.back().stamp >= waiting_lines_->stamp) ReleaseWaitingLines();
+  // Lines waiting for a scan: theirs has come, or a newer one and theirs was lost (scans
+  // come in order: reliable, one writer).
+  const Time newest = scans_.back().stamp;
+  while (!waiting_lines_.empty() && waiting_lines_.front().stamp <= newest) ReleaseWaitingLines();
+  ReleaseLinesAboutToBeLate();
   return Status::Ok();
 }
 
@@ -180,12 +183,14 @@ Status SlamEstimator::AddLines(LineScan lines) {
     }
     return Status::Ok();
   }
-  if (waiting_lines_) ReleaseWaitingLines();  // newer lines came: their scan was lost
   const bool scan_may_come =
       scans_added_ > 0 && (scans_.empty() || scans_.back().stamp < lines.stamp);
-  if (scan_may_come && options_.scan_wait_s() > 0) {
+  if (scan_may_come) {
+    // Its scan is on its way (it goes to the line extractor and here; a repaired packet
+    // can hold it back longer than the extraction takes): wait in data order for it.
     ++join_stats_.waited;
-    waiting_lines_ = std::move(lines);
+    waiting_lines_.push_back(std::move(lines));
+    if (waiting_lines_.size() > kMaxWaitingLines) ReleaseWaitingLines();  // scans stopped
     return Status::Ok();
   }
   return AdmitLines(std::move(lines));
@@ -202,9 +207,24 @@ void SlamEstimator::ReleaseLinesBeforeOdometry() {
 }
 
 void SlamEstimator::ReleaseWaitingLines() {
-  LineScan lines = std::move(*waiting_lines_);
-  waiting_lines_.reset();
+  LineScan lines = std::move(waiting_lines_.front());
+  waiting_lines_.pop_front();
   (void)AdmitLines(std::move(lines));  // a refusal is in the scheduler's stats
+}
+
+void SlamEstimator::NoteDataTime(Time stamp) {
+  if (!newest_data_time_ || stamp > *newest_data_time_) newest_data_time_ = stamp;
+}
+
+void SlamEstimator::ReleaseLinesAboutToBeLate() {
+  // Past the scheduler's lag the lines would be refused as late: better fused without
+  // their scan (its beams only refine which landmarks were occluded) than lost.
+  if (waiting_lines_.empty() || !newest_data_time_) return;
+  const Duration lag = scheduler_->max_lag();
+  const Duration wait = lag - lag / 10;
+  while (!waiting_lines_.empty() && *newest_data_time_ - waiting_lines_.front().stamp >= wait) {
+    ReleaseWaitingLines();
+  }
 }
 
 Status SlamEstimator::AddScan(const LaserScan& scan) {
@@ -215,10 +235,8 @@ Status SlamEstimator::AddScan(const LaserScan& scan) {
 }
 
 void SlamEstimator::AdvanceTo(Time now) {
-  if (waiting_lines_ &&
-      now - waiting_lines_->stamp > Duration::Seconds(options_.scan_wait_s())) {
-    ReleaseWaitingLines();
-  }
+  NoteDataTime(now);
+  ReleaseLinesAboutToBeLate();
   scheduler_->AdvanceTo(now);
 }
 
@@ -229,7 +247,7 @@ void SlamEstimator::Flush() {
     lines.swap(before_odometry_);
     for (LineScan& l : lines) (void)AdmitLines(std::move(l));
   }
-  if (waiting_lines_) ReleaseWaitingLines();
+  while (!waiting_lines_.empty()) ReleaseWaitingLines();
   scheduler_->Flush();
 }
 

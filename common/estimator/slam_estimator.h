@@ -45,7 +45,7 @@ class SlamEstimator : private MultirateFilter {
   struct JoinStats {
     uint64_t with_scan = 0;     // fused with the scan they were extracted from
     uint64_t without_scan = 0;  // fused without: no scan came, or it came too late
-    uint64_t waited = 0;        // came before their scan and waited for it (data time)
+    uint64_t waited = 0;        // came before their scan and waited for it (data order)
     // Came before the first odometry pose (initial_pose_from_odometry) and waited for it;
     // of those, dropped because too many waited.
     uint64_t waited_for_odometry = 0;
@@ -72,11 +72,12 @@ class SlamEstimator : private MultirateFilter {
   // is refused.
   Status AddLaserScan(LaserScan scan);
   // Lines of a scan. Once raw scans come (AddLaserScan), lines whose scan has not come
-  // yet wait for it in data time (EstimatorOptions.scan_wait_s): this is the one place a
-  // scan and its lines are joined, by stamp and seq. Without raw scans every landmark in
-  // range and in front counts as in view. The Status is that of the lines' admission
-  // now; lines that waited are admitted later (a refusal then is counted in the
-  // scheduler's stats).
+  // yet wait for it: this is the one place a scan and its lines are joined, by stamp and
+  // seq. They wait in data order, never wall time, until their scan or a newer one comes
+  // (scans come in order), or data time is about to make them late (0.9 of the
+  // scheduler's lag). Without raw scans every landmark in range and in front counts as in
+  // view. The Status is that of the lines' admission now; lines that waited are admitted
+  // later (a refusal then is counted in the scheduler's stats).
   Status AddLines(LineScan lines);
   // Offline: the scan, and the lines EstimatorOptions.extraction extracts from it.
   Status AddScan(const LaserScan& scan);
@@ -103,8 +104,11 @@ class SlamEstimator : private MultirateFilter {
   void Emit(PoseKind kind);
   Status UseIncrements(bool increments);
   Status AdmitLines(LineScan lines);
-  // Admits the lines waiting for their scan, if any.
+  // Admits the oldest lines waiting for their scan.
   void ReleaseWaitingLines();
+  void NoteDataTime(Time stamp);
+  // Admits the waiting lines that data time is about to make late (0.9 of the lag).
+  void ReleaseLinesAboutToBeLate();
   // The lines that came before the first odometry pose, now that it came.
   void ReleaseLinesBeforeOdometry();
 
@@ -130,7 +134,8 @@ class SlamEstimator : private MultirateFilter {
   // Raw scans (AddLaserScan), oldest first, until their lines are fused.
   std::deque<LaserScan> scans_;
   uint64_t scans_added_ = 0;
-  std::optional<LineScan> waiting_lines_;  // lines that came before their scan
+  std::deque<LineScan> waiting_lines_;  // lines that came before their scan, oldest first
+  std::optional<Time> newest_data_time_;  // the newest stamp of any sample, or the clock
   JoinStats join_stats_;
 };
 

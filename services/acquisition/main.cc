@@ -1,6 +1,7 @@
 // mrslam-acquisition [SOURCE] [--rate X] [--start-offset S]: publishes a simulated run, a CARMEN log or a
 // recording on DDS at each sensor's own times (services/acquisition/).
 #include "services/acquisition/acquisition_service.h"
+#include "services/common/number_flag.h"
 #include "services/common/run_service.h"
 
 int main(int argc, char** argv) {
@@ -15,11 +16,11 @@ int main(int argc, char** argv) {
       [&](CLI::App& app) {
         app.add_option("source", source, "sim (default), carmen:FILE or recording:FILE");
         app.add_option("--rate", rate, "data seconds per real second (0: as fast as possible)")
-            ->check(CLI::Range(0.0, 1000.0));
+            ->check(mrslam::NumberLikeField<mrslam::AcquisitionOptions>("rate"));
         app.add_option("--start-offset", start_offset,
                        "skip the first S seconds of data (as ros2 bag play --start-offset), "
                        "e.g. to resume a replay after a restart")
-            ->check(CLI::NonNegativeNumber);
+            ->check(mrslam::NumberLikeField<mrslam::AcquisitionOptions>("start_offset_s"));
       },
       [&](mrslam::AcquisitionOptions* options, const mrslam::ServiceFlags&) {
         if (!source.empty()) options->set_source(source);

@@ -15,7 +15,7 @@ mrslam_add_executable(mrslam_cli OUTPUT_NAME mrslam
     mrslam::carmen mrslam::carmen_writer mrslam::config mrslam::eval mrslam::fusion
     mrslam::holds mrslam::lines mrslam::map_file mrslam::motion mrslam::plot mrslam::pose
     mrslam::recording mrslam::sim mrslam::slam mrslam::estimator mrslam::estimator_config
-    mrslam::sensor_log)
+    mrslam::sensor_log mrslam::number_flag)
 target_include_directories(mrslam_cli PRIVATE ${PROJECT_SOURCE_DIR})
 # The bundled scenarios are found in the source tree, in $MRSLAM_SCENARIOS_DIR or where
 # they are installed.

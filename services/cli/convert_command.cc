@@ -15,6 +15,7 @@
 #include "common/io/carmen_writer.h"
 #include "common/io/recording.h"
 #include "services/cli/commands.h"
+#include "services/common/number_flag.h"
 
 namespace mrslam::cli {
 namespace {
@@ -166,7 +167,7 @@ Command AddConvertCommand(CLI::App& tool) {
   app->add_option("--out", flags->out, "Output log (.clf, .log or .rec)")->required();
   app->add_option("--reorder-window", flags->reorder_window_s,
                   "CARMEN input: sort records within this much data time, s")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NumberWithin(NumberLimits::Between(0.0, 3600.0)));
   command.run = [flags] { return RunConvert(*flags); };
   return command;
 }

@@ -13,6 +13,7 @@
 #include "common/eval/relations_metric.h"
 #include "common/eval/trajectory.h"
 #include "services/cli/commands.h"
+#include "services/common/number_flag.h"
 
 namespace mrslam::cli {
 namespace {
@@ -111,7 +112,7 @@ Command AddEvalCommand(CLI::App& tool) {
   truth->excludes(relations);
   app->add_option("--max-gap", flags->max_gap_s,
                   "Interpolate a stamp between rows at most this far apart, s (else missed)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NumberWithin(NumberLimits::Between(0.0, 3600.0)));
   app->add_option("--sensor-mount", flags->sensor_mount,
                   "With --relations: evaluate the path of a sensor mounted at X Y YAW (m, m, "
                   "rad) on the robot instead of the robot's; fr079's relations are between "

@@ -17,6 +17,7 @@
 #include "common/io/sensor_log.h"
 #include "common/motion/odometry_velocity.h"
 #include "services/cli/commands.h"
+#include "services/common/number_flag.h"
 
 namespace mrslam::cli {
 namespace {
@@ -200,7 +201,7 @@ Command AddHoldsCommand(CLI::App& tool) {
                    "odometry period S, s: samples closer than 0.75 S to the previous kept one "
                    "are skipped (0: keep all)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(NumberWithin(NumberLimits::Between(0.0, 10.0)));
   command.app->add_option("--max-horizon", args->max_horizon, "largest horizon N, in samples")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
@@ -213,7 +214,7 @@ Command AddHoldsCommand(CLI::App& tool) {
       ->add_option("--max-gap", args->max_gap_s,
                    "an odometry gap longer than this (s) breaks the sequence: holds restart")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(NumberWithin(NumberLimits::Above(0.0, 3600.0)));
   command.app->add_option("--svg", args->svg, "also write a plot of the table to this SVG file");
   command.run = [args] { return RunHolds(*args); };
   return command;

@@ -35,6 +35,7 @@
 #include "common/io/sensor_log.h"
 #include "common/io/map_file.h"
 #include "services/cli/commands.h"
+#include "services/common/number_flag.h"
 
 namespace mrslam::cli {
 namespace {
@@ -343,7 +344,7 @@ Command AddSlamCommand(CLI::App& tool) {
   app->add_option("--map-out", flags->map_out, "Output line map file (best particle)");
   app->add_flag("--online", flags->online, "Write the estimate as published at each scan, not the best path");
   app->add_option("--period", flags->period_s, "Prediction period Ts, s (multirate)")
-      ->check(CLI::PositiveNumber);
+      ->check(NumberLikeField<SchedulerOptions>("prediction_period_s"));
   app->add_option("--lines-config", flags->lines_config, "LineExtractionOptions text file")
       ->check(CLI::ExistingFile);
   app->add_option("--set", flags->overrides, "Override a FastSlamOptions field: name=value (repeatable)");

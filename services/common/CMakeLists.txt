@@ -6,3 +6,6 @@ mrslam_add_library(service
     health_publisher.h health_publisher.cc
     run_service.h
   DEPS mrslam::dds mrslam::config mrslam::logging mrslam::health CLI11::CLI11 Threads::Threads)
+# Numeric flags checked with the options fields' limits and messages (no DDS: the offline
+# tool uses it too).
+mrslam_add_library(number_flag SOURCES number_flag.h DEPS mrslam::config CLI11::CLI11)

@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "common/config/options_loader.h"
 #include "common/dds/participant.h"
 #include "services/common/service_flags.h"
 #include "services/common/shutdown_signal.h"
@@ -41,6 +42,8 @@ int RunService(const std::string& name, const std::string& description, int argc
   Options options;
   Status status = LoadServiceOptions(flags, &options);
   if (status.ok() && apply_flags) status = apply_flags(&options, flags);
+  // The service's own flags set fields too: they obey the fields' limits.
+  if (status.ok()) status = CheckOptions(options);
   if (!status.ok()) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), status.message().c_str());
     return 2;

@@ -1,5 +1,6 @@
 #include "common/config/options_loader.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -83,6 +84,34 @@ TEST_F(OptionsLoaderTest, AStringOverItsMaximumLengthIsRejectedNamingTheLimit) {
   ASSERT_FALSE(status.ok());
   EXPECT_THAT(status.message(), HasSubstr("robot_id: \"" + id31 + "x\" is 32 characters, "
                                           "above the maximum length 31"));
+}
+
+TEST(NumberLimitsTest, AFlagsNumberIsCheckedAsAFieldIs) {
+  const std::optional<NumberLimits> lambda =
+      FieldLimits(*test::TestOptions::descriptor(), "breakpoints.lambda_deg");
+  ASSERT_TRUE(lambda.has_value());
+  EXPECT_EQ(lambda->min, std::optional<double>(1.0));
+  EXPECT_EQ(lambda->max, std::optional<double>(89.0));
+  EXPECT_FALSE(FieldLimits(*test::TestOptions::descriptor(), "breakpoints.none").has_value());
+  EXPECT_FALSE(FieldLimits(*test::TestOptions::descriptor(), "robot_id").has_value());
+
+  EXPECT_TRUE(CheckNumber("--lambda", 10, *lambda).ok());
+  EXPECT_EQ(CheckNumber("--lambda", 120, *lambda).message(),
+            "--lambda: 120 is above the maximum 89");
+  EXPECT_EQ(CheckNumber("--lambda", std::nan(""), *lambda).message(),
+            "--lambda: nan is not a finite number");
+  EXPECT_EQ(CheckNumber("--period", 0, NumberLimits::Above(0, 10)).message(),
+            "--period: 0 must be greater than 0");
+}
+
+TEST(NumberLimitsTest, ANumberIsTheWholeTextAndWithinADouble) {
+  EXPECT_EQ(ParseNumber("0.25"), std::optional<double>(0.25));
+  EXPECT_EQ(ParseNumber("-3"), std::optional<double>(-3.0));
+  EXPECT_TRUE(std::isnan(ParseNumber("nan").value()));  // parsed, then refused as not finite
+  EXPECT_FALSE(ParseNumber("0.25s").has_value());
+  EXPECT_FALSE(ParseNumber("").has_value());
+  EXPECT_FALSE(ParseNumber("1e999").has_value());
+  EXPECT_FALSE(ParseNumber("1e-400").has_value());
 }
 
 TEST_F(OptionsLoaderTest, UnknownFieldGivesLineAndColumn) {

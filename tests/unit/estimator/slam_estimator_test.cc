@@ -217,7 +217,6 @@ TEST(SlamEstimatorTest, LinesAreJoinedWithTheirScanByStampAndSeqWhateverComesFir
   EstimatorOptions options = Noiseless();
   options.set_initial_pose_from_odometry(false);  // no odometry in this test
   options.mutable_scheduler()->set_max_lag_s(0.5);
-  options.set_scan_wait_s(0.2);
   Status status;
   auto estimator = SlamEstimator::Create(options, nullptr, &status);
   ASSERT_TRUE(estimator) << status.message();
@@ -228,31 +227,36 @@ TEST(SlamEstimatorTest, LinesAreJoinedWithTheirScanByStampAndSeqWhateverComesFir
   ScanAndLines a = At(1.0, 0);
   ASSERT_TRUE(estimator->AddLaserScan(a.scan).ok());
   ASSERT_TRUE(estimator->AddLines(a.lines).ok());
-  // The lines first: they wait for their scan, in data time, then are fused with it.
+  // The lines first: they wait for their scan, then are fused with it.
   ScanAndLines b = At(1.4, 1);
   ASSERT_TRUE(estimator->AddLines(b.lines).ok());
   EXPECT_EQ(estimator->join_stats().waited, 1u);
-  estimator->AdvanceTo(Time::FromSeconds(1.5));  // within scan_wait_s: still waiting
+  estimator->AdvanceTo(Time::FromSeconds(1.8));  // within 0.9 of the lag: still waiting
   ASSERT_TRUE(estimator->AddLaserScan(b.scan).ok());
-  // Lines whose scan was lost: a newer scan tells.
-  ScanAndLines c = At(1.8, 2);
-  ScanAndLines d = At(2.2, 3);
+  // Two line scans ahead of their scans (a packet being repaired): both wait, in order.
+  ScanAndLines c = At(1.8, 2), d = At(2.2, 3);
   ASSERT_TRUE(estimator->AddLines(c.lines).ok());
-  ASSERT_TRUE(estimator->AddLaserScan(d.scan).ok());
   ASSERT_TRUE(estimator->AddLines(d.lines).ok());
-  // Lines whose scan never comes: data time passing scan_wait_s releases them.
-  ScanAndLines e = At(2.6, 4);
+  ASSERT_TRUE(estimator->AddLaserScan(c.scan).ok());
+  ASSERT_TRUE(estimator->AddLaserScan(d.scan).ok());
+  // Lines whose scan was lost: a newer scan tells.
+  ScanAndLines e = At(2.6, 4), f = At(3.0, 5);
   ASSERT_TRUE(estimator->AddLines(e.lines).ok());
-  estimator->AdvanceTo(Time::FromSeconds(2.7));
-  EXPECT_EQ(estimator->join_stats().without_scan + estimator->join_stats().with_scan +
+  ASSERT_TRUE(estimator->AddLaserScan(f.scan).ok());
+  ASSERT_TRUE(estimator->AddLines(f.lines).ok());
+  // Lines whose scan never comes: just before data time would make them late.
+  ScanAndLines g = At(3.4, 6);
+  ASSERT_TRUE(estimator->AddLines(g.lines).ok());
+  estimator->AdvanceTo(Time::FromSeconds(3.8));
+  EXPECT_EQ(estimator->join_stats().with_scan + estimator->join_stats().without_scan +
                 static_cast<uint64_t>(estimator->scheduler().queued()),
-            4u);  // e is still waiting, not yet in the scheduler
-  estimator->AdvanceTo(Time::FromSeconds(2.85));
+            6u);  // g still waits
+  estimator->AdvanceTo(Time::FromSeconds(3.86));  // 0.46 s on: 0.9 of the 0.5 s lag
   estimator->Flush();
-  EXPECT_EQ(updates, 5);
-  EXPECT_EQ(estimator->join_stats().with_scan, 3u);     // a, b, d
-  EXPECT_EQ(estimator->join_stats().without_scan, 2u);  // c, e
-  EXPECT_EQ(estimator->join_stats().waited, 3u);        // b, c, e
+  EXPECT_EQ(updates, 7);
+  EXPECT_EQ(estimator->join_stats().with_scan, 5u);     // a, b, c, d, f
+  EXPECT_EQ(estimator->join_stats().without_scan, 2u);  // e, g
+  EXPECT_EQ(estimator->join_stats().waited, 5u);        // b, c, d, e, g
   EXPECT_EQ(estimator->scheduler().stats().streams[2].late, 0u);
 }
 
@@ -276,7 +280,7 @@ TEST(SlamEstimatorTest, InTheOdometryFrameLinesBeforeTheFirstOdometryPoseWaitFor
   EXPECT_NEAR(estimator->filter().Estimate().map_from_robot.y, 8.3, 0.05);
 }
 
-TEST(SlamEstimatorTest, WithoutRawScansLinesAreFusedAtOnceAndAScanWaitMustFitTheLag) {
+TEST(SlamEstimatorTest, WithoutRawScansLinesAreFusedAtOnce) {
   EstimatorOptions fresh = Noiseless();
   fresh.set_initial_pose_from_odometry(false);
   Status status;
@@ -284,12 +288,6 @@ TEST(SlamEstimatorTest, WithoutRawScansLinesAreFusedAtOnceAndAScanWaitMustFitThe
   ASSERT_TRUE(estimator) << status.message();
   ASSERT_TRUE(estimator->AddLines(At(1.0, 0).lines).ok());
   EXPECT_EQ(estimator->join_stats().waited, 0u);
-
-  EstimatorOptions options = Noiseless();
-  options.mutable_scheduler()->set_max_lag_s(0.1);
-  options.set_scan_wait_s(0.1);
-  EXPECT_FALSE(SlamEstimator::Create(options, nullptr, &status));
-  EXPECT_NE(status.message().find("scan_wait_s"), std::string::npos) << status.message();
 }
 
 }  // namespace

@@ -1,0 +1,76 @@
+// The tools and services refuse bad numbers and bad options at start, with the message
+// the options' own limits give, and exit non-zero without doing anything.
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/support/service_processes.h"
+
+namespace mrslam {
+namespace {
+
+using ::testing::HasSubstr;
+using std::chrono::milliseconds;
+
+struct Outcome {
+  std::optional<int> exit_code;
+  std::string output;
+};
+
+Outcome Start(const std::vector<std::string>& argv) {
+  static int n = 0;
+  const std::string log = ::testing::TempDir() + "/command_line_test." + std::to_string(n++);
+  testing::ChildProcess process(argv, log);
+  Outcome run;
+  run.exit_code = process.Wait(milliseconds(30000));
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  run.output = text.str();
+  return run;
+}
+
+std::string Log() { return std::string(MRSLAM_DATASETS_DIR) + "/mit-csail.clf"; }
+
+TEST(CommandLineTest, NumericFlagsObeyTheLimitsOfTheFieldsTheySet) {
+  const std::string mrslam = testing::ServiceBinary("mrslam");
+  const std::string out = ::testing::TempDir() + "/command_line_test.txt";
+  std::ofstream(out) << "0 0 0 0\n";
+  for (const char* bad : {"nan", "0", "1e-9", "inf", "0.1s"}) {
+    const Outcome run = Start({mrslam, "slam", "--log", Log(), "--period", bad, "--trajectory", out});
+    EXPECT_NE(run.exit_code, std::optional<int>(0)) << bad;
+    EXPECT_THAT(run.output, HasSubstr("--period")) << bad << ": " << run.output;
+  }
+  Outcome run = Start({mrslam, "slam", "--log", Log(), "--period", "nan", "--trajectory", out});
+  EXPECT_THAT(run.output, HasSubstr("nan is not a finite number"));
+  run = Start({mrslam, "slam", "--log", Log(), "--period", "1e-9", "--trajectory", out});
+  EXPECT_THAT(run.output, HasSubstr("is below the minimum 0.001"));
+  run = Start({mrslam, "holds", "--log", Log(), "--period", "nan"});
+  EXPECT_NE(run.exit_code, std::optional<int>(0));
+  EXPECT_THAT(run.output, HasSubstr("nan is not a finite number"));
+  run = Start({mrslam, "eval", "--trajectory", out, "--relations", Log(), "--max-gap", "nan"});
+  EXPECT_NE(run.exit_code, std::optional<int>(0));
+  EXPECT_THAT(run.output, HasSubstr("nan is not a finite number"));
+  run = Start({testing::ServiceBinary("mrslam-acquisition"), "--rate", "nan"});
+  EXPECT_NE(run.exit_code, std::optional<int>(0));
+  EXPECT_THAT(run.output, HasSubstr("nan is not a finite number"));
+}
+
+TEST(CommandLineTest, ARobotIdLongerThanTheTopicsKeyIsRefusedNamingTheLimit) {
+  const std::string id(32, 'w');
+  const Outcome run = Start({testing::ServiceBinary("mrslam-estimator"), "--config",
+                         testing::DeployConfig("estimator"), "--set",
+                         "dds.robot_id=\"" + id + "\""});
+  EXPECT_EQ(run.exit_code, std::optional<int>(2));
+  EXPECT_THAT(run.output, HasSubstr("dds.robot_id"));
+  EXPECT_THAT(run.output, HasSubstr("is 32 characters, above the maximum length 31"));
+}
+
+}  // namespace
+}  // namespace mrslam
