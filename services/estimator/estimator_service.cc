@@ -487,28 +487,44 @@ void EstimatorService::SpinOnce(Duration timeout) {
     });
   }
   MaybeResume(served_map_ ? &*served_map_ : nullptr);
+  MaybeWriteTrajectory();
   PublishHealth(false);
 }
 
-void EstimatorService::WriteTrajectory() {
+void EstimatorService::WriteTrajectory(bool final) {
   if (options_.trajectory_out().empty() || !estimator_) return;
+  last_trajectory_write_ = std::chrono::steady_clock::now();
+  updates_at_trajectory_write_ = updates_;
   eval::Trajectory trajectory;
   for (const slam::PathPose& p : estimator_->filter().BestPath()) {
     trajectory.push_back({p.stamp, p.map_from_robot});
   }
-  const Status status = eval::WriteTrajectoryFile(trajectory, options_.trajectory_out());
+  std::ostringstream text;
+  eval::WriteTrajectory(trajectory, text);
+  const Status status = WriteFileAtomically(options_.trajectory_out(), text.str());
   if (!status.ok()) {
-    spdlog::error("{}", status.message());
+    warnings_.Warn("trajectory", "trajectory: " + status.message());
     return;
   }
-  spdlog::info("wrote the best particle's path ({} poses) to {}", trajectory.size(),
-               options_.trajectory_out());
+  if (final) {
+    spdlog::info("wrote the best particle's path ({} poses) to {}", trajectory.size(),
+                 options_.trajectory_out());
+  }
+}
+
+void EstimatorService::MaybeWriteTrajectory() {
+  if (options_.trajectory_out().empty() || updates_ == updates_at_trajectory_write_) return;
+  if (std::chrono::steady_clock::now() - last_trajectory_write_ <
+      std::chrono::duration<double>(options_.trajectory_period_s())) {
+    return;
+  }
+  WriteTrajectory(/*final=*/false);
 }
 
 void EstimatorService::Run() {
   while (!reactor_.stopped()) SpinOnce(Duration::Milliseconds(50));
   if (estimator_) (void)Timed([&] { estimator_->Flush(); return Status::Ok(); });
-  WriteTrajectory();
+  WriteTrajectory(/*final=*/true);
   if (!options_.checkpoint_file().empty() && last_pose_) SaveCheckpoint(*last_pose_);
   if (estimator_) {
     const SlamEstimator::JoinStats& join = estimator_->join_stats();

@@ -64,7 +64,9 @@ class EstimatorService {
   void OnUpdate(const LineScan& scan, const slam::UpdateResult& result);
   void Advance(Time now);
   void PublishHealth(bool force);
-  void WriteTrajectory();
+  // The best path to trajectory_out, atomically; MaybeWriteTrajectory every period.
+  void WriteTrajectory(bool final);
+  void MaybeWriteTrajectory();
   void StartEstimator(const LineMap* known_map);
   // Resuming: starts once the map server's map came, or its wait is over.
   void MaybeResume(const LineMap* served_map);
@@ -123,6 +125,8 @@ class EstimatorService {
   std::optional<OdometrySample> latest_odometry_;  // with a pose, while waiting to resume
   eval::Trajectory recent_odometry_poses_;        // to pair an estimate with its odometry
   std::chrono::steady_clock::time_point last_checkpoint_;
+  std::chrono::steady_clock::time_point last_trajectory_write_ = std::chrono::steady_clock::now();
+  uint64_t updates_at_trajectory_write_ = 0;
 };
 
 }  // namespace mrslam

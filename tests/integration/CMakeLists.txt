@@ -14,8 +14,9 @@ if(TARGET mrslam-estimator)
   add_dependencies(pipeline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
     mrslam-map-server mrslam-recorder mrslam-pose-listener)
   mrslam_add_test(service_faults_test SOURCES service_faults_test.cc
-    DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 120)
-  add_dependencies(service_faults_test mrslam-estimator mrslam-map-server)
+    DEPS mrslam::dds mrslam::eval LABELS "integration;dds" TIMEOUT 120)
+  add_dependencies(service_faults_test mrslam-estimator mrslam-map-server mrslam-acquisition
+    mrslam-line-extractor)
   mrslam_add_test(deploy_configs_test SOURCES deploy_configs_test.cc
     DEPS mrslam::acquisition_service mrslam::estimator_service mrslam::line_extractor_service
       mrslam::map_server_service mrslam::recorder_service mrslam::config mrslam::estimator_config

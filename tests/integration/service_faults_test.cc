@@ -14,6 +14,7 @@
 #include "common/dds/participant.h"
 #include "common/dds/reactor.h"
 #include "common/dds/typed_entities.h"
+#include "common/eval/trajectory.h"
 #include "tests/support/service_processes.h"
 #include "tests/support/test_domains.h"
 
@@ -242,6 +243,35 @@ TEST_F(ServiceFaultsTest, KilledMapServerReloadsItsSavedMapAndServesItToLateJoin
   EXPECT_EQ(served->version, 3u);
   EXPECT_EQ(served->landmarks.size(), 2u);
   EXPECT_TRUE(restarted->running());
+}
+
+// The best path survives a SIGKILL: it is rewritten as the estimator goes, atomically.
+TEST_F(ServiceFaultsTest, AKilledEstimatorLeavesItsTrajectorySoFar) {
+  constexpr int kDomain = testing::kEstimatorKilledTrajectoryDomain;
+  const std::string trajectory = dir_ + "/trajectory.txt";
+  auto extractor = testing::StartService("mrslam-line-extractor", "line_extractor", kDomain, dir_);
+  auto estimator = testing::StartService(
+      "mrslam-estimator", "estimator", kDomain, dir_,
+      {"--trajectory", trajectory, "--set", "trajectory_period_s=0.5"});
+  auto acquisition = testing::StartService(
+      "mrslam-acquisition", "acquisition", kDomain, dir_,
+      {"carmen:" + std::string(MRSLAM_DATASETS_DIR) + "/mit-csail.clf", "--rate", "10"});
+  // Some 100 s of data in, about a quarter of the log: killed mid-run, no clean stop.
+  const auto end = Clock::now() + std::chrono::seconds(60);
+  size_t rows = 0;
+  while (Clock::now() < end) {
+    std::this_thread::sleep_for(milliseconds(200));
+    eval::Trajectory so_far;
+    if (eval::ReadTrajectoryFile(trajectory, &so_far).ok()) rows = so_far.size();
+    if (rows > 300) break;
+  }
+  estimator->Signal(SIGKILL);
+  ASSERT_TRUE(estimator->Wait(milliseconds(5000)).has_value() || !estimator->running());
+  eval::Trajectory after_kill;
+  const Status read = eval::ReadTrajectoryFile(trajectory, &after_kill);
+  ASSERT_TRUE(read.ok()) << read.message() << "; logs in " << dir_;
+  EXPECT_GT(after_kill.size(), 300u) << "logs in " << dir_;
+  EXPECT_LT(after_kill.size(), 1988u);  // killed before the end of mit-csail's 1988 scans
 }
 
 }  // namespace

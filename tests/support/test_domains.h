@@ -28,6 +28,7 @@ enum TestDomain : int {
   kLiveOfflineFastDomain = 136,
   kLiveOfflineIntelDomain = 137,
   kLiveOfflineFr079Domain = 138,
+  kEstimatorKilledTrajectoryDomain = 139,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
