@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <google/protobuf/descriptor.h>
@@ -151,15 +152,26 @@ Status ParseOptionsText(const std::string& text, const std::string& source_name,
   CollectingErrorCollector errors(source_name);
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
-  if (!parser.MergeFromString(text, options) || !errors.empty()) {
+  // Parsed alone, then merged over what is there: a single-valued field set twice in one
+  // text ("particles: 100" ... "particles: 200") is an error that names it, where a
+  // merge would keep the last without a word.
+  std::unique_ptr<Message> parsed(options->New());
+  if (!parser.ParseFromString(text, parsed.get()) || !errors.empty()) {
     return Status::Error(errors.empty() ? source_name + ": cannot parse" : errors.Joined());
   }
+  options->MergeFrom(*parsed);
   return Status::Ok();
 }
 
 Status LoadOptionsFile(const std::string& path, Message* options) {
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open the configuration file");
+  // A file that says it holds another message is the wrong file, whatever parses of it.
+  const std::string header = ProtoMessageHeader(path);
+  if (!header.empty() && header != options->GetDescriptor()->full_name()) {
+    return Status::Error(path + ": its header says it holds a " + header + ", not the " +
+                         options->GetDescriptor()->full_name() + " read here");
+  }
   std::stringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) return Status::Error(path + ": read error");

@@ -71,12 +71,14 @@ int RunPlot(const PlotFlags& flags) {
   plot::SvgPlotOptions options;
   options.title = flags.title;
   plot::SvgPlot svg(options);
+  size_t drawn = 0;  // lines and trajectory rows: an empty picture is an error, not a file
   if (!flags.map.empty()) {
     std::vector<plot::Segment> segments;
     if (Status s = ReadMapSegments(flags.map, &segments); !s.ok()) {
       std::cerr << "mrslam plot: " << s.message() << "\n";
       return 1;
     }
+    drawn += segments.size();
     svg.AddSegments(segments, "map (" + std::to_string(segments.size()) + " lines)");
   }
   if (!flags.truth.empty()) {
@@ -85,6 +87,7 @@ int RunPlot(const PlotFlags& flags) {
       std::cerr << "mrslam plot: " << s.message() << "\n";
       return 1;
     }
+    drawn += truth.size();
     svg.AddPolyline(Points(truth), "ground truth", "#000000", 1.2, /*dashed=*/true);
   }
   for (size_t i = 0; i < flags.trajectories.size(); ++i) {
@@ -96,7 +99,13 @@ int RunPlot(const PlotFlags& flags) {
     const std::string label = i < flags.labels.size()
                                   ? flags.labels[i]
                                   : std::filesystem::path(flags.trajectories[i]).stem().string();
+    drawn += trajectory.size();
     svg.AddPolyline(Points(trajectory), label, svg.NextColor());
+  }
+  if (drawn == 0) {
+    std::cerr << "mrslam plot: nothing to draw (give --map with lines, or --trajectory or "
+                 "--truth with rows); " << flags.out << " not written\n";
+    return 1;
   }
   std::ofstream out(flags.out);
   out << svg.Render();

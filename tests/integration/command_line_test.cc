@@ -72,5 +72,19 @@ TEST(CommandLineTest, ARobotIdLongerThanTheTopicsKeyIsRefusedNamingTheLimit) {
   EXPECT_THAT(run.output, HasSubstr("is 32 characters, above the maximum length 31"));
 }
 
+TEST(CommandLineTest, APlotWithNothingToDrawIsAnErrorAndWritesNoFile) {
+  const std::string mrslam = testing::ServiceBinary("mrslam");
+  const std::string svg = ::testing::TempDir() + "/command_line_test_empty.svg";
+  const std::string empty_map = ::testing::TempDir() + "/command_line_test_empty_map.txt";
+  std::ofstream(empty_map) << "# no lines\n";
+  std::filesystem::remove(svg);
+  Outcome run = Start({mrslam, "plot", "--out", svg});
+  EXPECT_NE(run.exit_code, std::optional<int>(0));
+  EXPECT_THAT(run.output, HasSubstr("nothing to draw"));
+  run = Start({mrslam, "plot", "--map", empty_map, "--out", svg});
+  EXPECT_NE(run.exit_code, std::optional<int>(0));
+  EXPECT_FALSE(std::filesystem::exists(svg));
+}
+
 }  // namespace
 }  // namespace mrslam

@@ -114,6 +114,30 @@ TEST(NumberLimitsTest, ANumberIsTheWholeTextAndWithinADouble) {
   EXPECT_FALSE(ParseNumber("1e-400").has_value());
 }
 
+TEST_F(OptionsLoaderTest, ASingleValuedFieldSetTwiceIsAnErrorNotTheLastOneWins) {
+  const Status status = LoadOptionsFile(WriteFile("particles: 100\nparticles: 200\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("particles"));
+  EXPECT_THAT(status.message(), HasSubstr(":2:"));  // the line of the second one
+  // Repeated fields take several values, and a later file still overrides an earlier one.
+  ASSERT_TRUE(LoadOptionsFile(WriteFile("periods_s: 0.1\nperiods_s: 0.2\n"), &options_).ok());
+  EXPECT_EQ(options_.periods_s_size(), 2);
+  ASSERT_TRUE(LoadOptionsFile(WriteFile("particles: 100\n"), &options_).ok());
+  ASSERT_TRUE(LoadOptionsFile(WriteFile("particles: 300\n"), &options_).ok());
+  EXPECT_EQ(options_.particles(), 300);
+}
+
+TEST_F(OptionsLoaderTest, AFileWhoseHeaderNamesAnotherMessageIsRefused) {
+  const Status status = LoadOptionsFile(
+      WriteFile("# proto-message: mrslam.test.BreakpointTestOptions\nparticles: 1\n"), &options_);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("mrslam.test.BreakpointTestOptions"));
+  EXPECT_THAT(status.message(), HasSubstr("mrslam.test.TestOptions"));
+  EXPECT_TRUE(LoadOptionsFile(WriteFile("# proto-message: mrslam.test.TestOptions\nparticles: 1\n"),
+                              &options_)
+                  .ok());
+}
+
 TEST_F(OptionsLoaderTest, UnknownFieldGivesLineAndColumn) {
   const std::string path = WriteFile("particles: 10\n  partcles: 3\n");
   const Status status = LoadOptionsFile(path, &options_);
