@@ -1,11 +1,14 @@
 #include "common/io/carmen_reader.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <istream>
 #include <iterator>
+#include <limits>
 #include <ostream>
 #include <utility>
 
@@ -47,12 +50,43 @@ void SplitFields(std::string_view text, std::vector<std::string_view>* fields) {
   }
 }
 
+// A field as it can be shown to a user: bytes that are not printable ASCII (terminal
+// escape sequences, binary garbage) as \xNN.
 std::string Quoted(std::string_view text) {
   constexpr size_t kMaxShown = 24;
   std::string out = "'";
-  out.append(text.substr(0, kMaxShown));
+  for (unsigned char c : text.substr(0, kMaxShown)) {
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out.push_back(static_cast<char>(c));
+    } else {
+      char escaped[5];
+      std::snprintf(escaped, sizeof(escaped), "\\x%02x", c);
+      out += escaped;
+    }
+  }
   if (text.size() > kMaxShown) out += "...";
   return out + "'";
+}
+
+// A laser reading: a number, or one beyond a double (1e999, 1e-400), which is a reading all
+// the same: +-inf or 0 then, a no-return the caller reports with the impossible ones.
+bool ParseReading(std::string_view text, double* value, bool* beyond_double) {
+  *beyond_double = false;
+  if (ParseDouble(text, value)) return true;
+  if (text.empty()) return false;
+  const std::string copy(text);
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(copy.c_str(), &end);
+  if (end != copy.c_str() + copy.size() || errno != ERANGE) return false;
+  *value = v;
+  *beyond_double = true;
+  return true;
+}
+
+// A range no laser measures: negative, beyond 100 km, or beyond what a float holds.
+bool ImpossibleReading(double r, bool beyond_double) {
+  return beyond_double || (std::isfinite(r) && (r < 0.0 || r > 1e5));
 }
 
 std::string FormatSeconds(Duration d) {
@@ -81,6 +115,8 @@ std::string_view LogProblemKindName(LogProblemKind kind) {
       return "stamp goes backwards (reordered)";
     case LogProblemKind::kLateSampleDropped:
       return "too late to reorder (dropped)";
+    case LogProblemKind::kImpossibleRange:
+      return "negative or impossible ranges (kept as no-returns)";
   }
   return "unknown problem";
 }
@@ -108,11 +144,24 @@ CarmenReader::CarmenReader(std::istream* in, CarmenReadOptions options)
 void CarmenReader::Report(LogProblemKind kind, std::string detail) {
   // A last line without an end of line that does not parse was cut off while writing.
   if (last_line_unterminated_ && kind != LogProblemKind::kNonFiniteRange &&
+      kind != LogProblemKind::kImpossibleRange &&
       kind != LogProblemKind::kStampBackwards && kind != LogProblemKind::kLateSampleDropped) {
     detail = "no end of line and " + detail;
     kind = LogProblemKind::kTruncatedLastLine;
   }
   problems_.Add(line_number_, kind, std::move(detail));
+}
+
+void CarmenReader::ReportReadings(size_t non_finite, size_t impossible, int64_t n) {
+  if (non_finite > 0) {
+    Report(LogProblemKind::kNonFiniteRange,
+           std::to_string(non_finite) + " of " + std::to_string(n) + " readings NaN/inf");
+  }
+  if (impossible > 0) {
+    Report(LogProblemKind::kImpossibleRange,
+           std::to_string(impossible) + " of " + std::to_string(n) +
+               " readings negative, beyond 100 km or beyond a double");
+  }
 }
 
 void CarmenReader::ParseHeaderComment(std::string_view text) {
@@ -194,23 +243,26 @@ bool CarmenReader::ParseFlaser(CarmenRecord* record) {
   }
   LaserScan& scan = record->scan;
   scan.ranges.resize(count);
-  size_t non_finite = 0;
+  size_t non_finite = 0, impossible = 0;
   for (size_t i = 0; i < count; ++i) {
     double r;
-    if (!ParseDouble(fields_[2 + i], &r)) {
+    bool beyond_double = false;
+    if (!ParseReading(fields_[2 + i], &r, &beyond_double)) {
       Report(LogProblemKind::kNotANumber,
              "FLASER reading " + std::to_string(i + 1) + " " + Quoted(fields_[2 + i]));
       return false;
     }
-    if (!std::isfinite(r)) ++non_finite;
+    if (ImpossibleReading(r, beyond_double)) {
+      ++impossible;
+      r = std::numeric_limits<double>::quiet_NaN();  // a no-return, whatever it said
+    } else if (!std::isfinite(r)) {
+      ++non_finite;
+    }
     scan.ranges[i] = static_cast<float>(r);
   }
   double pose[6];
   if (!ParsePoseFields(2 + count, "FLASER", pose)) return false;
-  if (non_finite > 0) {
-    Report(LogProblemKind::kNonFiniteRange,
-           std::to_string(non_finite) + " of " + std::to_string(n) + " readings NaN/inf");
-  }
+  ReportReadings(non_finite, impossible, n);
   record->type = CarmenRecord::Type::kLaser;
   scan.angle_min = options_.flaser_angle_min;
   scan.angle_increment = options_.flaser_field_of_view / static_cast<double>(n - 1);
@@ -265,24 +317,27 @@ bool CarmenReader::ParseRobotLaser(CarmenRecord* record) {
   }
   LaserScan& scan = record->scan;
   scan.ranges.resize(count);
-  size_t non_finite = 0;
+  size_t non_finite = 0, impossible = 0;
   for (size_t i = 0; i < count; ++i) {
     double r;
-    if (!ParseDouble(fields_[kCountField + 1 + i], &r)) {
+    bool beyond_double = false;
+    if (!ParseReading(fields_[kCountField + 1 + i], &r, &beyond_double)) {
       Report(LogProblemKind::kNotANumber, "ROBOTLASER1 reading " + std::to_string(i + 1) + " " +
                                               Quoted(fields_[kCountField + 1 + i]));
       return false;
     }
-    if (!std::isfinite(r)) ++non_finite;
+    if (ImpossibleReading(r, beyond_double)) {
+      ++impossible;
+      r = std::numeric_limits<double>::quiet_NaN();
+    } else if (!std::isfinite(r)) {
+      ++non_finite;
+    }
     scan.ranges[i] = static_cast<float>(r);
   }
   const size_t pose_field = remission_field + 1 + static_cast<size_t>(m);
   double pose[6];  // laser pose, robot pose (both in the odometry frame)
   if (!ParsePoseFields(pose_field, "ROBOTLASER1", pose)) return false;
-  if (non_finite > 0) {
-    Report(LogProblemKind::kNonFiniteRange,
-           std::to_string(non_finite) + " of " + std::to_string(n) + " readings NaN/inf");
-  }
+  ReportReadings(non_finite, impossible, n);
   record->type = CarmenRecord::Type::kLaser;
   scan.angle_min = header[1];
   scan.angle_increment = header[3];

@@ -34,8 +34,9 @@ enum class LogProblemKind : uint8_t {
   kUnknownMessageType,   // not FLASER, ROBOTLASER1 or ODOM: skipped
   kStampBackwards,       // earlier stamp than the previous line of its stream: reordered
   kLateSampleDropped,    // too late to be put in order within the window: dropped
+  kImpossibleRange,      // negative, beyond 100 km or beyond a double: kept as no-returns
 };
-constexpr int kNumLogProblemKinds = 8;
+constexpr int kNumLogProblemKinds = 9;
 
 // Short stable name of a kind ("wrong field count").
 std::string_view LogProblemKindName(LogProblemKind kind);
@@ -135,6 +136,8 @@ class CarmenReader {
   bool ParseOdometry(CarmenRecord* record);
   void ParseHeaderComment(std::string_view text);
   void Report(LogProblemKind kind, std::string detail);
+  // The readings of a laser line kept as no-returns: NaN/inf, and impossible ones.
+  void ReportReadings(size_t non_finite, size_t impossible, int64_t n);
   // Inserts the last parsed record into time order, or drops it when too late.
   void Schedule(CarmenRecord&& record);
 

@@ -128,6 +128,34 @@ TEST_F(CarmenReaderTest, KeepsNanAndInfRangesAsNoReturnsAndReportsThem) {
   EXPECT_NE(problems[0].detail.find("2 of 6"), std::string::npos) << problems[0].detail;
 }
 
+TEST_F(CarmenReaderTest, KeepsImpossibleRangesAsNoReturnsAndReportsThem) {
+  std::string line = Flaser(6, "1.0");
+  line.replace(line.find(" 1.5"), 4, " -5.0");
+  line.replace(line.find(" 1.5"), 4, " 1e39");  // beyond a float
+  line.replace(line.find(" 1.5"), 4, " 1e-400");  // beyond a double: the scan is kept
+  line.replace(line.find(" 1.5"), 4, " 1e999");
+  Read(line);
+  ASSERT_EQ(records_.size(), 1u);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(std::isnan(records_[0].scan.ranges[i])) << i;
+  EXPECT_FLOAT_EQ(records_[0].scan.ranges[4], 1.5f);
+  const auto problems = ProblemsOfKind(LogProblemKind::kImpossibleRange);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].detail.find("4 of 6"), std::string::npos) << problems[0].detail;
+  EXPECT_TRUE(ProblemsOfKind(LogProblemKind::kNotANumber).empty());
+}
+
+TEST_F(CarmenReaderTest, GarbageBytesAreShownEscapedNeverRaw) {
+  // A terminal escape sequence (ESC [ 2 J clears the screen) and a byte of binary garbage.
+  Read("\x1b[2J\xff 1 2 3\n" + Flaser(3, "1.0", "1\x1b[31m"));
+  ASSERT_EQ(reader_->problems().stored().size(), 2u);
+  for (const LogProblem& p : reader_->problems().stored()) {
+    EXPECT_EQ(p.detail.find('\x1b'), std::string::npos) << p.detail;
+    EXPECT_EQ(p.detail.find('\xff'), std::string::npos) << p.detail;
+  }
+  EXPECT_NE(reader_->problems().stored()[0].detail.find("\\x1b[2J\\xff"), std::string::npos)
+      << reader_->problems().stored()[0].detail;
+}
+
 TEST_F(CarmenReaderTest, ReportsTruncatedLastLine) {
   std::string cut = Flaser(50, "2.0");
   cut.resize(cut.size() / 2);  // cut in the middle of the readings, no end of line
