@@ -42,6 +42,12 @@ const TopicSpec kHealth = {"mrslam/health",
                             std::nullopt, kLivelinessLease}};
 }  // namespace topics
 
+QosProfile CatchUpReader(const QosProfile& profile, int depth) {
+  QosProfile deeper = profile;
+  if (deeper.history_depth < depth) deeper.history_depth = depth;
+  return deeper;
+}
+
 std::string TopicName(const TopicSpec& spec, const std::string& prefix) {
   return prefix + spec.name;
 }

@@ -30,6 +30,13 @@ struct QosProfile {
   std::optional<Duration> liveliness_lease;
 };
 
+// The profile of a reader that must not lose a burst (the estimator, the line extractor):
+// `profile` with a deeper reader history. History is not a requested/offered policy, so
+// the reader matches every writer of the topic, which keeps the topic's own depth; a
+// burst that comes while the reader is busy (intel.clf's scans come in bunches a few ms
+// apart, a tenth of that at 10x) waits in its cache instead of being overwritten.
+QosProfile CatchUpReader(const QosProfile& profile, int depth = 256);
+
 // A topic of the table: its name and its profile.
 struct TopicSpec {
   const char* name;

@@ -42,6 +42,20 @@ void InputMonitor::OnSample(const std::string& topic, Time stamp) {
 void InputMonitor::OnLate(const std::string& topic) { ++Get(topic).health.late_samples; }
 void InputMonitor::OnDropped(const std::string& topic) { ++Get(topic).health.dropped_samples; }
 
+uint64_t InputMonitor::OnSequence(const std::string& topic, uint64_t seq) {
+  Entry& e = Get(topic);
+  uint64_t gap = 0;
+  if (e.last_seq && seq > *e.last_seq + 1) gap = seq - *e.last_seq - 1;
+  e.lost += gap;
+  e.last_seq = seq;
+  return gap;
+}
+
+uint64_t InputMonitor::lost(const std::string& topic) const {
+  const auto it = inputs_.find(topic);
+  return it == inputs_.end() ? 0 : it->second.lost;
+}
+
 void InputMonitor::OnDeadlineMissed(const std::string& topic, uint32_t total_count) {
   Entry& e = Get(topic);
   e.health.deadline_misses = total_count;

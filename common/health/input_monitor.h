@@ -7,6 +7,7 @@
 // Thread-compatible.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,11 @@ class InputMonitor {
   void OnDropped(const std::string& topic);
   void OnDeadlineMissed(const std::string& topic, uint32_t total_count);
   void OnWriterAlive(const std::string& topic, bool alive);
+  // A sample's seq (+1 per sample of its writer): a step over more than one counts the
+  // samples in between as lost; a step back is a restarted writer (its seq starts over).
+  // Returns how many this sample says were lost.
+  uint64_t OnSequence(const std::string& topic, uint64_t seq);
+  uint64_t lost(const std::string& topic) const;
 
   const InputHealth& input(const std::string& topic) const;
   std::vector<InputHealth> Inputs() const;
@@ -54,6 +60,8 @@ class InputMonitor {
     bool required = false;
     bool ever_alive = false;
     bool overdue = false;  // deadline missed since the last sample
+    std::optional<uint64_t> last_seq;
+    uint64_t lost = 0;
   };
   Entry& Get(const std::string& topic);
   std::map<std::string, Entry> inputs_;

@@ -39,10 +39,12 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
       map_topic_(participant, dds::topics::kMap, options.dds().topic_prefix()),
       pose_topic_(participant, dds::topics::kPose, options.dds().topic_prefix()),
       map_update_topic_(participant, dds::topics::kMapUpdate, options.dds().topic_prefix()),
-      odometry_reader_(participant, odometry_topic_, robot_id_),
-      gyro_reader_(participant, gyro_topic_, robot_id_),
-      lines_reader_(participant, lines_topic_, robot_id_),
-      scan_reader_(participant, scan_topic_, robot_id_),
+      input_reader_qos_(dds::CatchUpReader(dds::topics::kOdometry.qos)),
+      scan_reader_qos_(dds::CatchUpReader(dds::topics::kScan.qos)),
+      odometry_reader_(participant, odometry_topic_, robot_id_, &input_reader_qos_),
+      gyro_reader_(participant, gyro_topic_, robot_id_, &input_reader_qos_),
+      lines_reader_(participant, lines_topic_, robot_id_, &scan_reader_qos_),
+      scan_reader_(participant, scan_topic_, robot_id_, &scan_reader_qos_),
       clock_reader_(participant, clock_topic_, robot_id_),
       pose_writer_(participant, pose_topic_),
       map_update_writer_(participant, map_update_topic_),
@@ -242,7 +244,18 @@ void EstimatorService::OnOdometry(const mrslam_WheelOdometry& msg) {
   arrived_.push_back({sample.stamp, Arrival::kOdometry, std::move(sample)});
 }
 
+void EstimatorService::CountLost(const char* topic, uint64_t seq) {
+  const uint64_t lost = monitor_.OnSequence(topic, seq);
+  if (lost > 0) {
+    warnings_.Warn(std::string(topic) + " lost",
+                   std::string(topic) + ": " + std::to_string(lost) + " sample(s) lost before seq " +
+                       std::to_string(seq) + " (" + std::to_string(monitor_.lost(topic)) +
+                       " in all)");
+  }
+}
+
 void EstimatorService::FuseOdometry(const OdometrySample& sample) {
+  CountLost(kOdometry, sample.seq);
   Status status;
   if (!estimator_ && resume_from_) {
     monitor_.OnSample(kOdometry, sample.stamp);
@@ -279,6 +292,7 @@ void EstimatorService::OnGyro(const mrslam_YawRate& msg) {
 }
 
 void EstimatorService::FuseGyro(const YawRateSample& sample) {
+  CountLost(kGyro, sample.seq);
   if (!AcceptStamp(kGyro, sample.stamp)) return;
   monitor_.OnSample(kGyro, sample.stamp);
   const Status status = Timed([&] { return estimator_->AddGyro(sample); });
@@ -300,6 +314,7 @@ void EstimatorService::OnLines(const mrslam_LineScan& msg) {
 }
 
 void EstimatorService::FuseLines(LineScan lines) {
+  CountLost(kLines, lines.seq);
   if (!AcceptStamp(kLines, lines.stamp)) return;
   monitor_.OnSample(kLines, lines.stamp);
   const Status status = Timed([&] { return estimator_->AddLines(std::move(lines)); });
@@ -332,6 +347,7 @@ void EstimatorService::OnScan(const mrslam_LaserScan& msg) {
 }
 
 void EstimatorService::FuseScan(LaserScan scan) {
+  CountLost(kScan, scan.seq);
   monitor_.OnSample(kScan, scan.stamp);
   if (!estimator_) return;
   // Kept for its lines (SlamEstimator joins them); a repeated scan is not kept twice.
@@ -470,6 +486,10 @@ void EstimatorService::PublishHealth(bool force) {
                        static_cast<double>(estimator_->join_stats().waited_for_odometry)},
                       {"odometry_as_increments",
                        estimator_->odometry_as_increments().value_or(false) ? 1.0 : 0.0},
+                      {"lost_odometry", static_cast<double>(monitor_.lost(kOdometry))},
+                      {"lost_gyro", static_cast<double>(monitor_.lost(kGyro))},
+                      {"lost_scan", static_cast<double>(monitor_.lost(kScan))},
+                      {"lost_lines", static_cast<double>(monitor_.lost(kLines))},
                       {"poses_published", static_cast<double>(poses_published_)}};
   }
   health_.MaybePublish(report, WallClockNow(), force);
@@ -533,9 +553,12 @@ void EstimatorService::Run() {
       late += st.late;
     }
     spdlog::info("published {} poses and map version {}; {} line scans fused with their raw "
-                 "scan, {} without ({} waited for it); inputs_late_held {}, late {}",
+                 "scan, {} without ({} waited for it); inputs_late_held {}, late {}; lost "
+                 "(seq gaps) odometry {}, gyro {}, scan {}, lines {}",
                  poses_published_, map_version_, join.with_scan, join.without_scan, join.waited,
-                 LateHeldInputs(estimator_->scheduler().stats()), late);
+                 LateHeldInputs(estimator_->scheduler().stats()), late,
+                 monitor_.lost(kOdometry), monitor_.lost(kGyro), monitor_.lost(kScan),
+                 monitor_.lost(kLines));
   }
   HealthReport report;
   report.state = ServiceState::kStopping;

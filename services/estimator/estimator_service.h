@@ -51,6 +51,8 @@ class EstimatorService {
   void OnLines(const mrslam_LineScan& msg);
   void OnScan(const mrslam_LaserScan& msg);
   void FuseArrivals();
+  // Counts the samples a seq gap says were lost (health: lost_<topic>).
+  void CountLost(const char* topic, uint64_t seq);
   void FuseOdometry(const OdometrySample& sample);
   void FuseGyro(const YawRateSample& sample);
   void FuseScan(LaserScan scan);
@@ -86,6 +88,10 @@ class EstimatorService {
   dds::Topic<mrslam_LineMap> map_topic_;
   dds::Topic<mrslam_PoseEstimate> pose_topic_;
   dds::Topic<mrslam_LineMap> map_update_topic_;
+  // Deeper than the topics' own history, so that a burst waits while a scan is fused
+  // (declared before the readers they make).
+  dds::QosProfile input_reader_qos_;
+  dds::QosProfile scan_reader_qos_;
   dds::Reader<mrslam_WheelOdometry> odometry_reader_;
   dds::Reader<mrslam_YawRate> gyro_reader_;
   dds::Reader<mrslam_LineScan> lines_reader_;

@@ -38,6 +38,7 @@ class LineExtractorService {
   std::string robot_id_;
   dds::Topic<mrslam_LaserScan> scan_topic_;
   dds::Topic<mrslam_LineScan> lines_topic_;
+  dds::QosProfile scan_reader_qos_;  // deeper than the topic's: a burst waits, whole
   dds::Reader<mrslam_LaserScan> scan_reader_;
   dds::Writer<mrslam_LineScan> lines_writer_;
   dds::Reactor reactor_;

@@ -65,5 +65,17 @@ TEST(StampCheckTest, RejectsStampsFromTheFutureAndTheFarPast) {
   EXPECT_EQ(CheckStamp(now - Duration::Seconds(61), now, limits), StampVerdict::kFromTheFarPast);
 }
 
+TEST(InputMonitorTest, SeqGapsCountLostSamplesAndARestartedWriterStartsOver) {
+  InputMonitor monitor;
+  monitor.AddInput("mrslam/lines", true);
+  EXPECT_EQ(monitor.OnSequence("mrslam/lines", 10), 0u);  // the first says nothing
+  EXPECT_EQ(monitor.OnSequence("mrslam/lines", 11), 0u);
+  EXPECT_EQ(monitor.OnSequence("mrslam/lines", 15), 3u);  // 12, 13, 14
+  EXPECT_EQ(monitor.OnSequence("mrslam/lines", 0), 0u);   // the writer restarted
+  EXPECT_EQ(monitor.OnSequence("mrslam/lines", 2), 1u);
+  EXPECT_EQ(monitor.lost("mrslam/lines"), 4u);
+  EXPECT_EQ(monitor.lost("mrslam/none"), 0u);
+}
+
 }  // namespace
 }  // namespace mrslam
