@@ -89,6 +89,8 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
   } else {
     StartEstimator(nullptr);
   }
+  incompatible_qos_.WatchWriter(pose_writer_.handle(), pose_topic_.name());
+  incompatible_qos_.WatchWriter(map_update_writer_.handle(), map_update_topic_.name());
   PublishHealth(true);
 }
 
@@ -106,11 +108,7 @@ void EstimatorService::WatchInput(dds::Reader<T>& reader, const char* topic) {
                                  monitor_.OnWriterAlive(topic, s.alive_count > 0);
                                  PublishHealth(false);
                                });
-  reactor_.OnRequestedIncompatibleQos(
-      reader.handle(), [topic](const dds_requested_incompatible_qos_status_t& s) {
-        spdlog::error("{}: a writer offers incompatible QoS ({})", topic,
-                      dds::QosPolicyName(s.last_policy_id));
-      });
+  incompatible_qos_.WatchReader(reader.handle(), topic);
 }
 
 void EstimatorService::StartEstimator(const LineMap* known_map) {
@@ -491,6 +489,7 @@ void EstimatorService::PublishHealth(bool force) {
                       {"lost_scan", static_cast<double>(monitor_.lost(kScan))},
                       {"lost_lines", static_cast<double>(monitor_.lost(kLines))},
                       {"poses_published", static_cast<double>(poses_published_)}};
+    for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);
   }
   health_.MaybePublish(report, WallClockNow(), force);
 }

@@ -19,6 +19,7 @@
 #include "common/health/latency_tracker.h"
 #include "common/logging/logging.h"
 #include "services/common/health_publisher.h"
+#include "services/common/incompatible_qos.h"
 #include "services/estimator/estimator_service_options.pb.h"
 
 namespace mrslam {
@@ -102,6 +103,7 @@ class EstimatorService {
   dds::Writer<mrslam_LineMap> map_update_writer_;
   dds::Reactor reactor_;
   HealthPublisher health_;
+  IncompatibleQosWatch incompatible_qos_{&reactor_};
   RateLimitedLog warnings_;
 
   // The samples of one wake of the waitset, converted, until FuseArrivals.

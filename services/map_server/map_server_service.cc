@@ -56,6 +56,9 @@ MapServerService::MapServerService(const MapServerOptions& options,
   monitor_.AddInput(kPose, /*required=*/false);
   reactor_.OnData(pose_reader_,
                   [this](const mrslam_PoseEstimate& m, const dds_sample_info_t&) { OnPose(m); });
+  incompatible_qos_.WatchWriter(map_writer_.handle(), map_topic_.name());
+  incompatible_qos_.WatchReader(map_update_reader_.handle(), map_update_topic_.name());
+  incompatible_qos_.WatchReader(pose_reader_.handle(), pose_topic_.name());
   if (map_) Publish();
   PublishHealth(true);
 }
@@ -155,6 +158,7 @@ void MapServerService::PublishHealth(bool force) {
   report.metrics = {{"map_version", map_ ? static_cast<double>(map_->version) : 0.0},
                     {"landmarks", map_ ? static_cast<double>(map_->landmarks.size()) : 0.0},
                     {"saves", static_cast<double>(saves_)}};
+  for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);
   health_.MaybePublish(report, WallClockNow(), force);
 }
 

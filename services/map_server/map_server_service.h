@@ -12,6 +12,7 @@
 #include "common/health/input_monitor.h"
 #include "common/map/line_map.h"
 #include "services/common/health_publisher.h"
+#include "services/common/incompatible_qos.h"
 #include "services/map_server/map_server_options.pb.h"
 
 namespace mrslam {
@@ -50,6 +51,7 @@ class MapServerService {
   dds::Reader<mrslam_PoseEstimate> pose_reader_;
   dds::Reactor reactor_;
   HealthPublisher health_;
+  IncompatibleQosWatch incompatible_qos_{&reactor_};
   InputMonitor monitor_;
 
   std::optional<LineMap> map_;

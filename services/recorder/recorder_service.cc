@@ -70,6 +70,7 @@ void RecorderService::Record(const std::string& topic, const dds::TopicSpec& spe
   entities_.push_back(t);
   entities_.push_back(r);
   monitor_.AddInput(topic, /*required=*/false);
+  incompatible_qos_.WatchReader(r->handle(), t->name());
   reactor_.OnData(*r, [this, topic](const Idl& msg, const dds_sample_info_t&) {
     Core core;
     const Status status = dds::FromIdl(msg, &core);
@@ -99,6 +100,7 @@ void RecorderService::PublishHealth(bool force) {
   report.inputs = monitor_.Inputs();
   report.metrics = {{"recorded", static_cast<double>(recorded_)},
                     {"bytes", static_cast<double>(writer_->bytes_written())}};
+  for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);
   health_.MaybePublish(report, WallClockNow(), force);
 }
 

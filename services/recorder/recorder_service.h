@@ -11,6 +11,7 @@
 #include "common/health/input_monitor.h"
 #include "common/io/recording.h"
 #include "services/common/health_publisher.h"
+#include "services/common/incompatible_qos.h"
 #include "services/recorder/recorder_options.pb.h"
 
 namespace mrslam {
@@ -40,6 +41,7 @@ class RecorderService {
   std::string robot_id_;
   dds::Reactor reactor_;
   HealthPublisher health_;
+  IncompatibleQosWatch incompatible_qos_{&reactor_};
   InputMonitor monitor_;
   std::unique_ptr<RecordingWriter> writer_;
   // Type-erased owners of the topics and readers, one per recorded topic.

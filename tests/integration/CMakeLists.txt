@@ -16,7 +16,7 @@ if(TARGET mrslam-estimator)
   mrslam_add_test(service_faults_test SOURCES service_faults_test.cc
     DEPS mrslam::dds mrslam::eval LABELS "integration;dds" TIMEOUT 120)
   add_dependencies(service_faults_test mrslam-estimator mrslam-map-server mrslam-acquisition
-    mrslam-line-extractor)
+    mrslam-line-extractor mrslam-recorder)
   mrslam_add_test(deploy_configs_test SOURCES deploy_configs_test.cc
     DEPS mrslam::acquisition_service mrslam::estimator_service mrslam::line_extractor_service
       mrslam::map_server_service mrslam::recorder_service mrslam::config mrslam::estimator_config

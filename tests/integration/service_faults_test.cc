@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <thread>
 
@@ -272,6 +274,53 @@ TEST_F(ServiceFaultsTest, AKilledEstimatorLeavesItsTrajectorySoFar) {
   ASSERT_TRUE(read.ok()) << read.message() << "; logs in " << dir_;
   EXPECT_GT(after_kill.size(), 300u) << "logs in " << dir_;
   EXPECT_LT(after_kill.size(), 1988u);  // killed before the end of mit-csail's 1988 scans
+}
+
+// A reader asking for a deadline the estimator's pose writer does not offer gets nothing:
+// the estimator says so (log and health). The recorder, offered best effort where it
+// asks for reliable, says so too.
+TEST_F(ServiceFaultsTest, IncompatibleQosIsReportedByTheServiceOnEitherSide) {
+  constexpr int kDomain = testing::kIncompatibleQosDomain;
+  Open(kDomain);
+  auto estimator = testing::StartService("mrslam-estimator", "estimator", kDomain, dir_);
+  auto recorder = testing::StartService("mrslam-recorder", "recorder", kDomain, dir_,
+                                        {"--out", dir_ + "/run.rec"});
+  dds::Topic<mrslam_PoseEstimate> pose_topic(*participant_, dds::topics::kPose);
+  dds::QosProfile strict = dds::topics::kPose.qos;
+  strict.deadline = Duration::Milliseconds(100);  // the estimator offers 300 ms
+  dds::Reader<mrslam_PoseEstimate> demanding(*participant_, pose_topic, "wheelchair", &strict);
+  dds::Topic<mrslam_WheelOdometry> odometry_topic(*participant_, dds::topics::kOdometry);
+  dds::QosProfile loose = dds::topics::kOdometry.qos;
+  loose.reliability = dds::Reliability::kBestEffort;  // its readers ask for reliable
+  dds::Writer<mrslam_WheelOdometry> careless(*participant_, odometry_topic, &loose);
+
+  dds::Topic<mrslam_Health> health_topic(*participant_, dds::topics::kHealth);
+  dds::Reader<mrslam_Health> health(*participant_, health_topic, "wheelchair");
+  double estimator_readers = 0, recorder_writers = 0;
+  reactor_->OnData(health, [&](const mrslam_Health& m, const dds_sample_info_t&) {
+    HealthReport h;
+    if (!dds::FromIdl(m, &h).ok()) return;
+    for (const auto& [name, value] : h.metrics) {
+      if (h.service == "mrslam-estimator" && name == "incompatible_readers") {
+        estimator_readers = value;
+      }
+      if (h.service == "mrslam-recorder" && name == "incompatible_writers") {
+        recorder_writers = value;
+      }
+    }
+  });
+  EXPECT_TRUE(DispatchUntil([&] { return estimator_readers >= 1 && recorder_writers >= 1; },
+                            milliseconds(20000)))
+      << "estimator incompatible_readers " << estimator_readers << ", recorder "
+      << "incompatible_writers " << recorder_writers << "; logs in " << dir_;
+  estimator->Signal(SIGINT);
+  recorder->Signal(SIGINT);
+  ASSERT_TRUE(estimator->Wait(milliseconds(10000)).has_value());
+  std::ifstream log(dir_ + "/mrslam-estimator.log");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_THAT(text.str(), ::testing::HasSubstr("mrslam/pose: a reader asks for QoS this writer "
+                                               "does not offer (policy DEADLINE)"));
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ enum TestDomain : int {
   kLiveOfflineIntelDomain = 137,
   kLiveOfflineFr079Domain = 138,
   kEstimatorKilledTrajectoryDomain = 139,
+  kIncompatibleQosDomain = 140,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
