@@ -7,7 +7,10 @@
 
 #include <cerrno>
 #include <cstring>
+#include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 #include <type_traits>
 
 #include "common/io/atomic_file.h"
@@ -342,18 +345,32 @@ Status RecordingReader::Open(const std::string& path, std::unique_ptr<RecordingR
   }
   std::string payload;
   uint32_t length = 0;
-  const FrameCheck check = result->CheckFrame(kRecordingMagic.size(), &payload, &length);
-  if (check != FrameCheck::kOk || !result->header_.ParseFromString(payload)) {
-    return Status::Error(path + ": the recording header at byte offset " +
-                         std::to_string(kRecordingMagic.size()) +
-                         (check == FrameCheck::kTorn ? " is truncated" : " is damaged"));
+  const uint64_t at = kRecordingMagic.size();
+  const FrameCheck check = result->CheckFrame(at, &payload, &length);
+  if (check == FrameCheck::kOk && result->header_.ParseFromString(payload)) {
+    if (result->header_.schema_version() != kRecordingSchemaVersion) {
+      return Status::Error(path + ": recording schema version " +
+                           std::to_string(result->header_.schema_version()) +
+                           ", this program reads version " +
+                           std::to_string(kRecordingSchemaVersion));
+    }
+    result->position_ = at + kRecordingFrameHeaderSize + length;
+  } else if (check == FrameCheck::kTorn) {
+    return Status::Error(path + ": the recording header at byte offset " + std::to_string(at) +
+                         " is truncated: the file holds no record");
+  } else {
+    // A damaged header costs itself only: the records are self-describing, read as this
+    // program's schema (a record of another schema fails to convert and is reported).
+    result->header_.Clear();
+    result->header_.set_schema_version(kRecordingSchemaVersion);
+    const uint64_t next = check == FrameCheck::kBadPayload || check == FrameCheck::kOk
+                              ? at + kRecordingFrameHeaderSize + length
+                              : result->Resynchronise(at);
+    result->damage_.push_back({RecordingDamage::Kind::kCorrupt, at, next - at,
+                               "damaged recording header (read as schema version " +
+                                   std::to_string(kRecordingSchemaVersion) + ")"});
+    result->position_ = next;
   }
-  if (result->header_.schema_version() != kRecordingSchemaVersion) {
-    return Status::Error(path + ": recording schema version " +
-                         std::to_string(result->header_.schema_version()) +
-                         ", this program reads version " + std::to_string(kRecordingSchemaVersion));
-  }
-  result->position_ = kRecordingMagic.size() + kRecordingFrameHeaderSize + length;
   *reader = std::move(result);
   return Status::Ok();
 }
@@ -478,8 +495,28 @@ Status ReadRecordingFile(const std::string& path, Recording* recording) {
   if (!status.ok()) return status;
   Recording result;
   result.header = reader->header();
+  // A frame written twice (the same topic, seq and stamp) is kept once; a sample stamped
+  // before the one before it on its topic came out of order (a topic has one writer, in
+  // order): kept, counted, for the loader sorts by stamp.
+  std::set<std::tuple<std::string, uint64_t, int64_t>> seen;
+  std::map<std::string, Time> newest;
   RecordedSample sample;
-  while (reader->Next(&sample)) result.samples.push_back(std::move(sample));
+  while (reader->Next(&sample)) {
+    const Time stamp = sample.stamp();
+    if (!seen.insert({sample.topic, SeqOf(sample.payload), stamp.ns()}).second) {
+      ++result.duplicates;
+      continue;
+    }
+    auto [it, first] = newest.try_emplace(sample.topic, stamp);
+    if (!first) {
+      if (stamp < it->second) {
+        ++result.reordered;
+      } else {
+        it->second = stamp;
+      }
+    }
+    result.samples.push_back(std::move(sample));
+  }
   if (!reader->read_error().ok()) return reader->read_error();
   result.damage = reader->damage();
   *recording = std::move(result);

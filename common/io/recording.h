@@ -20,6 +20,10 @@
 //   frame; otherwise it scans forward for the next marker that starts a frame whose both
 //   CRCs check, reports the skipped byte range, and carries on from there. So every intact
 //   record before and after the damage is kept.
+// - A damaged header frame costs only itself: it is reported and the records after it are
+//   read as this program's schema version.
+// - ReadRecordingFile keeps a frame written twice (same topic, seq and stamp) once and
+//   counts it, and counts samples out of stamp order on their topic.
 // The reader reads the file size when opened: a file still being written is read up to that
 // size.
 
@@ -162,6 +166,8 @@ struct Recording {
   io::RecordingHeader header;
   std::vector<RecordedSample> samples;
   std::vector<RecordingDamage> damage;
+  uint64_t duplicates = 0;  // frames written twice (topic, seq, stamp): kept once
+  uint64_t reordered = 0;   // samples stamped before the previous one on their topic: kept
 };
 Status ReadRecordingFile(const std::string& path, Recording* recording);
 

@@ -35,7 +35,16 @@ Status LoadRecording(const std::string& path, SensorLog* log, std::ostream* summ
     *summary << path << ": " << log->odometry.size() << " odometry, " << log->gyro.size()
              << " gyro, " << log->scans.size() << " scans";
     if (!recording.damage.empty()) *summary << "; " << recording.damage.size() << " damaged region(s)";
+    if (recording.duplicates > 0) {
+      *summary << "; " << recording.duplicates << " frame(s) written twice, kept once";
+    }
+    if (recording.reordered > 0) {
+      *summary << "; " << recording.reordered << " sample(s) out of stamp order on their topic";
+    }
     *summary << "\n";
+    for (const RecordingDamage& damage : recording.damage) {
+      *summary << "  " << DescribeDamage(damage) << "\n";
+    }
   }
   return Status::Ok();
 }

@@ -69,6 +69,11 @@ Status ReadInput(const ConvertFlags& flags, Format format, Samples* samples) {
   for (const RecordingDamage& damage : recording.damage) {
     std::cerr << "mrslam convert: " << flags.in << ": " << DescribeDamage(damage) << "\n";
   }
+  if (recording.duplicates > 0 || recording.reordered > 0) {
+    std::cerr << "mrslam convert: " << flags.in << ": " << recording.duplicates
+              << " frame(s) written twice (kept once), " << recording.reordered
+              << " sample(s) out of stamp order on their topic\n";
+  }
   if (!recording.header.source().empty()) samples->source = recording.header.source();
   for (RecordedSample& s : recording.samples) {
     if (auto* odometry = std::get_if<OdometrySample>(&s.payload)) {

@@ -281,6 +281,49 @@ TEST_F(RecordingTest, GarbageBetweenRecordsIsSkippedByResynchronisation) {
   EXPECT_EQ(recording.damage[0].length, garbage.size());
 }
 
+TEST_F(RecordingTest, AFlippedBitInTheHeaderCostsOnlyTheHeader) {
+  const std::vector<RecordedSample> samples = MakeSamples(20);
+  const std::vector<uint64_t> offsets = Write(samples);
+  const std::string intact = ReadBytes();
+  // Every bit of the header frame (between the magic and the first record).
+  for (uint64_t at = kRecordingMagic.size(); at < offsets[0]; ++at) {
+    std::string bytes = intact;
+    bytes[at] ^= 0x04;
+    WriteBytes(bytes);
+    Recording recording;
+    const Status status = ReadRecordingFile(path_, &recording);
+    ASSERT_TRUE(status.ok()) << "flip at " << at << ": " << status.message();
+    ASSERT_EQ(recording.samples.size(), samples.size()) << "flip at " << at;
+    ASSERT_EQ(recording.damage.size(), 1u) << "flip at " << at;
+    EXPECT_EQ(recording.damage[0].offset, kRecordingMagic.size());
+    EXPECT_THAT(recording.damage[0].what, HasSubstr("damaged recording header"));
+  }
+}
+
+TEST_F(RecordingTest, AFrameWrittenTwiceIsKeptOnceAndReorderedFramesAreCounted) {
+  const std::vector<RecordedSample> samples = MakeSamples(12);
+  const std::vector<uint64_t> offsets = Write(samples);
+  const std::string intact = ReadBytes();
+  auto frame = [&](size_t i) { return intact.substr(offsets[i], offsets[i + 1] - offsets[i]); };
+  // Frame 4 twice.
+  std::string doubled = intact;
+  doubled.insert(offsets[5], frame(4));
+  WriteBytes(doubled);
+  Recording recording;
+  ASSERT_TRUE(ReadRecordingFile(path_, &recording).ok());
+  EXPECT_EQ(recording.samples.size(), samples.size());
+  EXPECT_EQ(recording.duplicates, 1u);
+  EXPECT_EQ(recording.reordered, 0u);
+  // Frame 0 (odometry at the first stamp) moved after frame 6 (odometry at a later one).
+  std::string moved = intact.substr(0, offsets[0]) + intact.substr(offsets[1], offsets[7] - offsets[1]) +
+                      frame(0) + intact.substr(offsets[7]);
+  WriteBytes(moved);
+  ASSERT_TRUE(ReadRecordingFile(path_, &recording).ok());
+  EXPECT_EQ(recording.samples.size(), samples.size());
+  EXPECT_EQ(recording.duplicates, 0u);
+  EXPECT_EQ(recording.reordered, 1u);
+}
+
 TEST_F(RecordingTest, OpenRejectsAForeignFileAndAnotherSchemaVersion) {
   WriteBytes("FLASER 3 1 2 3 0 0 0 0 0 0 1.0 host 1.0\n");
   std::unique_ptr<RecordingReader> reader;
