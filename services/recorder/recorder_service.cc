@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
+#include <type_traits>
 
 #include <spdlog/spdlog.h>
 
@@ -66,7 +67,9 @@ RecorderService::~RecorderService() = default;
 template <typename Idl, typename Core>
 void RecorderService::Record(const std::string& topic, const dds::TopicSpec& spec) {
   auto t = std::make_shared<dds::Topic<Idl>>(participant_, spec, options_.dds().topic_prefix());
-  auto r = std::make_shared<dds::Reader<Idl>>(participant_, *t, robot_id_);
+  // Deeper than the topic's history: a burst waits while a record is written.
+  const dds::QosProfile deep = dds::CatchUpReader(spec.qos);
+  auto r = std::make_shared<dds::Reader<Idl>>(participant_, *t, robot_id_, &deep);
   entities_.push_back(t);
   entities_.push_back(r);
   monitor_.AddInput(topic, /*required=*/false);
@@ -79,6 +82,14 @@ void RecorderService::Record(const std::string& topic, const dds::TopicSpec& spe
       return;
     }
     monitor_.OnSample(topic, core.stamp);
+    if constexpr (!std::is_same_v<Core, LineMap>) {  // a map's version may skip
+      const uint64_t lost = monitor_.OnSequence(topic, core.seq);
+      if (lost > 0) {
+        lost_ += lost;
+        spdlog::warn("{}: {} sample(s) lost before seq {} ({} in all)", topic, lost, core.seq,
+                     monitor_.lost(topic));
+      }
+    }
     Write(RecordedSample{topic, std::move(core)});
   });
 }
@@ -99,6 +110,7 @@ void RecorderService::PublishHealth(bool force) {
   report.message = write_errors_ == 0 ? "" : std::to_string(write_errors_) + " write errors";
   report.inputs = monitor_.Inputs();
   report.metrics = {{"recorded", static_cast<double>(recorded_)},
+                    {"lost", static_cast<double>(lost_)},
                     {"bytes", static_cast<double>(writer_->bytes_written())}};
   for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);
   health_.MaybePublish(report, WallClockNow(), force);
@@ -115,7 +127,8 @@ void RecorderService::Run() {
   reactor_.TakePending();
   const Status status = writer_->Close();
   if (!status.ok()) spdlog::error("closing {}: {}", output_, status.message());
-  spdlog::info("recorded {} samples to {}", recorded_, output_);
+  spdlog::info("recorded {} samples to {}; {} lost on the way (seq gaps)", recorded_, output_,
+               lost_);
   HealthReport report;
   report.state = ServiceState::kStopping;
   health_.MaybePublish(report, WallClockNow(), true);

@@ -47,6 +47,7 @@ class RecorderService {
   // Type-erased owners of the topics and readers, one per recorded topic.
   std::vector<std::shared_ptr<void>> entities_;
   uint64_t recorded_ = 0;
+  uint64_t lost_ = 0;  // samples missing by their writers' seq
   uint64_t write_errors_ = 0;
 };
 

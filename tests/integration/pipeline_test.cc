@@ -1,10 +1,11 @@
 // The five services as separate processes over DDS on loopback, each test on its own
 // domain: the simulated loop run end to end, and a CARMEN log replayed at 10x.
 
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -141,6 +142,33 @@ TEST_F(PipelineTest, CarmenLogReplayedAtTenTimesRealTimeLosesNoScan) {
   EXPECT_EQ(scans, 1988u);
   EXPECT_EQ(lines, 1988u);
   EXPECT_GE(trajectory.size(), 1980u);
+}
+
+// The recorder at 50x (issue #20: it lost 21 of 1988 scans there, silently, with readers
+// 5 deep): every sample arrives, and the recorder counts seq gaps, here none.
+TEST_F(PipelineTest, RecorderAtFiftyTimesRealTimeLosesNoSample) {
+  constexpr int kDomain = testing::kRecorderFiftyTimesDomain;
+  const std::string log = std::string(MRSLAM_DATASETS_DIR) + "/mit-csail.clf";
+  auto recorder = StartService("mrslam-recorder", "recorder", kDomain, dir_,
+                               {"--out", dir_ + "/run.rec"});
+  auto acquisition = StartService("mrslam-acquisition", "acquisition", kDomain, dir_,
+                                  {"carmen:" + log, "--rate", "50"});
+  ASSERT_EQ(acquisition->Wait(milliseconds(120000)), std::optional<int>(0));
+  recorder->Signal(SIGINT);
+  ASSERT_EQ(recorder->Wait(milliseconds(20000)), std::optional<int>(0));
+  Recording recording;
+  ASSERT_TRUE(ReadRecordingFile(dir_ + "/run.rec", &recording).ok());
+  size_t scans = 0, odometry = 0;
+  for (const RecordedSample& s : recording.samples) {
+    scans += s.topic == "mrslam/scan";
+    odometry += s.topic == "mrslam/odometry";
+  }
+  EXPECT_EQ(scans, 1988u);
+  EXPECT_EQ(odometry, 1988u);  // mit-csail's odometry is the pose of each laser line
+  std::ifstream in(dir_ + "/mrslam-recorder.log");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("0 lost on the way"), std::string::npos) << text.str();
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ enum TestDomain : int {
   kLiveOfflineFr079Domain = 138,
   kEstimatorKilledTrajectoryDomain = 139,
   kIncompatibleQosDomain = 140,
+  kRecorderFiftyTimesDomain = 141,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
