@@ -27,7 +27,9 @@ if(MRSLAM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   # GCC 12's -Wmaybe-uninitialized gives false positives inside libstdc++ (std::regex,
   # std::function) under the sanitizers' instrumentation; the regular build keeps it.
-  add_compile_options(-Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -32,6 +32,7 @@ endfunction()
 
 if(MRSLAM_BUILD_TESTS AND MRSLAM_BUILD_UNIT_TESTS)
   add_subdirectory(unit)
+  add_subdirectory(fuzz)
 endif()
 if(MRSLAM_BUILD_TESTS AND MRSLAM_BUILD_INTEGRATION_TESTS)
   add_subdirectory(integration)
