@@ -201,8 +201,15 @@ void EstimatorService::SaveCheckpoint(const PoseEstimate& pose) {
 }
 
 bool EstimatorService::AcceptStamp(const char* topic, Time stamp) {
-  if (data_time_) {
-    const StampVerdict verdict = CheckStamp(stamp, *data_time_, limits_);
+  // Against the newest clock tick that has come, even one still queued behind these
+  // samples in this wake: the clock is best effort, keep last 1, so a starved estimator
+  // gets the newest tick and a backlog of samples; the data time it has reached would
+  // call samples a few seconds ahead of it "from the future" (intel at 10x on a loaded
+  // machine: 24 dropped).
+  std::optional<Time> reference = data_time_;
+  if (clock_in_batch_ && (!reference || *clock_in_batch_ > *reference)) reference = clock_in_batch_;
+  if (reference) {
+    const StampVerdict verdict = CheckStamp(stamp, *reference, limits_);
     if (verdict != StampVerdict::kOk) {
       monitor_.OnDropped(topic);
       warnings_.Warn(std::string(topic) + "stamp",
@@ -363,6 +370,12 @@ void EstimatorService::FuseArrivals() {
   });
   std::vector<Arrival> batch;
   batch.swap(arrived_);
+  clock_in_batch_.reset();
+  for (const Arrival& a : batch) {
+    if (a.kind == Arrival::kClock && (!clock_in_batch_ || a.stamp > *clock_in_batch_)) {
+      clock_in_batch_ = a.stamp;
+    }
+  }
   for (Arrival& a : batch) {
     switch (a.kind) {
       case Arrival::kClock:

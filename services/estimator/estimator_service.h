@@ -114,6 +114,7 @@ class EstimatorService {
     std::variant<ClockTick, OdometrySample, YawRateSample, LaserScan, LineScan> sample;
   };
   std::vector<Arrival> arrived_;
+  std::optional<Time> clock_in_batch_;  // the newest clock tick of the wake being fused
 
   std::unique_ptr<SlamEstimator> estimator_;
   InputMonitor monitor_;

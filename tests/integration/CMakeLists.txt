@@ -25,6 +25,8 @@ if(TARGET mrslam-estimator)
     DEPS mrslam::eval mrslam::dds LABELS "integration;dds" TIMEOUT 300)
   add_dependencies(live_offline_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
     mrslam_cli)
+  mrslam_add_test(estimator_service_test SOURCES estimator_service_test.cc
+    DEPS mrslam::estimator_service mrslam::estimator_config LABELS "integration;dds")
   mrslam_add_test(command_line_test SOURCES command_line_test.cc LABELS "integration")
   add_dependencies(command_line_test mrslam-acquisition mrslam-estimator mrslam_cli)
 endif()

@@ -31,6 +31,7 @@ enum TestDomain : int {
   kEstimatorKilledTrajectoryDomain = 139,
   kIncompatibleQosDomain = 140,
   kRecorderFiftyTimesDomain = 141,
+  kEstimatorInProcessDomain = 142,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
