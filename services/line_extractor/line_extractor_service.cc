@@ -39,11 +39,8 @@ LineExtractorService::LineExtractorService(const LineExtractorServiceOptions& op
                                  monitor_.OnWriterAlive(kScanTopic, s.alive_count > 0);
                                  PublishHealth(false);
                                });
-  reactor_.OnRequestedIncompatibleQos(
-      scan_reader_.handle(), [](const dds_requested_incompatible_qos_status_t& s) {
-        spdlog::error("mrslam/scan: a writer offers incompatible QoS ({})",
-                      dds::QosPolicyName(s.last_policy_id));
-      });
+  incompatible_qos_.WatchReader(scan_reader_.handle(), scan_topic_.name());
+  incompatible_qos_.WatchWriter(lines_writer_.handle(), lines_topic_.name());
   PublishHealth(true);
 }
 
@@ -56,6 +53,11 @@ void LineExtractorService::OnScan(const mrslam_LaserScan& msg) {
   }
   if (scan_.stamp < monitor_.input(kScanTopic).last_stamp) monitor_.OnLate(kScanTopic);
   monitor_.OnSample(kScanTopic, scan_.stamp);
+  if (const uint64_t lost = monitor_.OnSequence(kScanTopic, scan_.seq); lost > 0) {
+    warnings_.Warn("lost", "mrslam/scan: " + std::to_string(lost) + " scan(s) lost before seq " +
+                               std::to_string(scan_.seq) + " (" +
+                               std::to_string(monitor_.lost(kScanTopic)) + " in all)");
+  }
 
   const auto start = std::chrono::steady_clock::now();
   extractor_.Extract(scan_, &lines_);
@@ -77,7 +79,9 @@ void LineExtractorService::PublishHealth(bool force) {
   report.latency_p50_ms = latency_.Percentile(0.5);
   report.latency_p99_ms = latency_.Percentile(0.99);
   report.latency_max_ms = latency_.Max();
-  report.metrics = {{"scans_processed", static_cast<double>(scans_processed_)}};
+  report.metrics = {{"scans_processed", static_cast<double>(scans_processed_)},
+                    {"lost_scan", static_cast<double>(monitor_.lost(kScanTopic))}};
+  for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);
   health_.MaybePublish(report, WallClockNow(), force);
 }
 

@@ -11,6 +11,7 @@
 #include "common/lines/line_extractor.h"
 #include "common/logging/logging.h"
 #include "services/common/health_publisher.h"
+#include "services/common/incompatible_qos.h"
 #include "services/line_extractor/line_extractor_options.pb.h"
 
 namespace mrslam {
@@ -43,6 +44,7 @@ class LineExtractorService {
   dds::Writer<mrslam_LineScan> lines_writer_;
   dds::Reactor reactor_;
   HealthPublisher health_;
+  IncompatibleQosWatch incompatible_qos_{&reactor_};
   RateLimitedLog warnings_;
 
   LineExtractor extractor_;
