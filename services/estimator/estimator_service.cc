@@ -424,12 +424,46 @@ void EstimatorService::OnMap(const mrslam_LineMap& msg) {
   StartEstimator(&map);
 }
 
-void EstimatorService::OnPose(const PoseEstimate& pose) {
+void EstimatorService::PublishPose(PoseEstimate pose) {
+  pose.seq = poses_published_;  // this writer's own sequence, held poses included
   mrslam_PoseEstimate msg;
   dds::ToIdl(pose, robot_id_, &msg);
   const Status status = pose_writer_.Write(msg);
   if (!status.ok()) warnings_.Warn("pose write", status.message());
   ++poses_published_;
+  last_pose_published_ = std::chrono::steady_clock::now();
+}
+
+void EstimatorService::MaybePublishHeldPose() {
+  if (!last_pose_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const auto since = now - last_pose_published_;
+  if (since < std::chrono::duration<double>(options_.held_pose_after_s())) return;
+  if (held_poses_ > 0 && now - last_held_pose_ <
+                             std::chrono::duration<double>(options_.held_pose_period_s())) {
+    return;
+  }
+  if (held_poses_ == 0) {
+    spdlog::warn("no pose for {:.1f} s (no data): publishing the last one, held, as degraded",
+                 std::chrono::duration<double>(since).count());
+  }
+  PoseEstimate held = *last_pose_;
+  held.kind = PoseKind::kPredicted;
+  held.status = EstimatorStatus::kDegraded;
+  ++held_poses_;
+  ++held_poses_total_;
+  last_held_pose_ = now;
+  const auto published_at = last_pose_published_;
+  PublishPose(held);
+  last_pose_published_ = published_at;  // held poses do not count as the estimate moving
+}
+
+void EstimatorService::OnPose(const PoseEstimate& pose) {
+  PublishPose(pose);
+  if (held_poses_ > 0) {
+    spdlog::info("the estimate moves again after {} held pose(s)", held_poses_);
+    held_poses_ = 0;
+  }
   last_pose_ = pose;
   if (pose.kind == PoseKind::kUpdated && online_trajectory_.is_open()) {
     eval::WriteTrajectory({{pose.stamp, pose.map_from_robot}}, online_trajectory_);
@@ -461,6 +495,10 @@ void EstimatorService::PublishHealth(bool force) {
     report.state = ServiceState::kDegraded;
     report.message += std::string(report.message.empty() ? "" : "; ") +
                       "odometry hold past its horizon: pose held";
+  } else if (held_poses_ > 0) {
+    report.state = ServiceState::kDegraded;
+    report.message += std::string(report.message.empty() ? "" : "; ") +
+                      "no new estimate (no data): the last pose is held";
   } else if (!estimator_) {
     report.state = ServiceState::kDegraded;
     report.message += std::string(report.message.empty() ? "" : "; ") +
@@ -501,7 +539,8 @@ void EstimatorService::PublishHealth(bool force) {
                       {"lost_gyro", static_cast<double>(monitor_.lost(kGyro))},
                       {"lost_scan", static_cast<double>(monitor_.lost(kScan))},
                       {"lost_lines", static_cast<double>(monitor_.lost(kLines))},
-                      {"poses_published", static_cast<double>(poses_published_)}};
+                      {"poses_published", static_cast<double>(poses_published_)},
+                      {"held_poses", static_cast<double>(held_poses_total_)}};
     for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);
   }
   health_.MaybePublish(report, WallClockNow(), force);
@@ -520,6 +559,7 @@ void EstimatorService::SpinOnce(Duration timeout) {
   }
   MaybeResume(served_map_ ? &*served_map_ : nullptr);
   MaybeWriteTrajectory();
+  MaybePublishHeldPose();
   PublishHealth(false);
 }
 

@@ -64,6 +64,9 @@ class EstimatorService {
   void OnClock(const mrslam_Clock& msg);
   void OnMap(const mrslam_LineMap& msg);
   void OnPose(const PoseEstimate& pose);
+  void PublishPose(PoseEstimate pose);
+  // No pose for held_pose_after_s: the last one again, degraded (EstimatorServiceOptions).
+  void MaybePublishHeldPose();
   void OnUpdate(const LineScan& scan, const slam::UpdateResult& result);
   void Advance(Time now);
   void PublishHealth(bool force);
@@ -124,6 +127,10 @@ class EstimatorService {
   std::optional<PoseEstimate> last_pose_;
   std::ofstream online_trajectory_;
   uint64_t poses_published_ = 0;
+  std::chrono::steady_clock::time_point last_pose_published_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_held_pose_;
+  uint64_t held_poses_ = 0;        // since the estimate last moved
+  uint64_t held_poses_total_ = 0;
   uint64_t updates_ = 0;
   uint64_t map_version_ = 0;
   std::vector<mrslam_Landmark> landmark_storage_;

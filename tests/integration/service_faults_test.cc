@@ -323,5 +323,55 @@ TEST_F(ServiceFaultsTest, IncompatibleQosIsReportedByTheServiceOnEitherSide) {
                                                "does not offer (policy DEADLINE)"));
 }
 
+// The data clock stops with the acquisition (SIGKILL): the pose stream goes on, the last
+// pose held and degraded, and health says so (issue #20: 9.7 s without a pose, status OK).
+TEST_F(ServiceFaultsTest, WhenAllDataStopsTheLastPoseIsHeldAsDegraded) {
+  constexpr int kDomain = testing::kHeldPoseDomain;
+  Open(kDomain);
+  dds::Topic<mrslam_WheelOdometry> odometry_topic(*participant_, dds::topics::kOdometry);
+  dds::Topic<mrslam_Clock> clock_topic(*participant_, dds::topics::kClock);
+  dds::Topic<mrslam_PoseEstimate> pose_topic(*participant_, dds::topics::kPose);
+  dds::Topic<mrslam_Health> health_topic(*participant_, dds::topics::kHealth);
+  dds::Writer<mrslam_WheelOdometry> odometry(*participant_, odometry_topic);
+  dds::Writer<mrslam_Clock> clock(*participant_, clock_topic);
+  dds::Reader<mrslam_PoseEstimate> poses(*participant_, pose_topic, "wheelchair");
+  dds::Reader<mrslam_Health> health(*participant_, health_topic, "wheelchair");
+  std::vector<std::pair<Clock::time_point, PoseEstimate>> received;
+  HealthReport estimator_health;
+  reactor_->OnData(poses, [&](const mrslam_PoseEstimate& m, const dds_sample_info_t&) {
+    PoseEstimate p;
+    ASSERT_TRUE(dds::FromIdl(m, &p).ok());
+    received.push_back({Clock::now(), p});
+  });
+  reactor_->OnData(health, [&](const mrslam_Health& m, const dds_sample_info_t&) {
+    HealthReport h;
+    if (dds::FromIdl(m, &h).ok() && h.service == "mrslam-estimator") estimator_health = h;
+  });
+  auto estimator = testing::StartService("mrslam-estimator", "estimator", kDomain, dir_);
+  ASSERT_TRUE(WaitForMatch(odometry)) << "estimator never subscribed; log in " << dir_;
+  const Time t0 = Time::FromSeconds(1000.0);
+  for (int tick = 0; tick < 100; ++tick) {  // 1 s of data, then nothing at all
+    const Time now = t0 + Duration::Milliseconds(10 * tick);
+    ASSERT_TRUE(clock.Write(ClockAt(now, tick)).ok());
+    if (tick % 10 == 0) {
+      ASSERT_TRUE(odometry.Write(Odometry(now, tick / 10, 0.5, 0.0)).ok());
+    }
+    reactor_->WaitAndDispatch(Duration::Milliseconds(10));
+  }
+  const Clock::time_point stopped = Clock::now();
+  ASSERT_TRUE(DispatchUntil([&] { return !received.empty() && received.back().first - stopped >
+                                                                 std::chrono::seconds(2); },
+                            milliseconds(6000)))
+      << "the pose stream stopped with the data; " << received.size() << " poses; log in " << dir_;
+  const PoseEstimate& last = received.back().second;
+  EXPECT_EQ(last.status, EstimatorStatus::kDegraded);
+  EXPECT_EQ(estimator_health.state, ServiceState::kDegraded);
+  EXPECT_THAT(estimator_health.message, ::testing::HasSubstr("held"));
+  // One writer's sequence, held poses included: no seq twice.
+  for (size_t i = 1; i < received.size(); ++i) {
+    EXPECT_GT(received[i].second.seq, received[i - 1].second.seq) << i;
+  }
+}
+
 }  // namespace
 }  // namespace mrslam

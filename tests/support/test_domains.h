@@ -32,6 +32,7 @@ enum TestDomain : int {
   kIncompatibleQosDomain = 140,
   kRecorderFiftyTimesDomain = 141,
   kEstimatorInProcessDomain = 142,
+  kHeldPoseDomain = 143,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
