@@ -39,6 +39,18 @@ find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC32 of recording records
 find_package(CLI11 CONFIG REQUIRED)  # command-line parsing for the services and the tool
+find_package(OpenSSL REQUIRED)  # DDS Security: a service checks its certificates' dates
+# Cyclone's DDS Security plugins: Debian keeps them beside libddsc in libddsc0debian/.
+find_file(MRSLAM_DDS_SECURITY_AUTH_PLUGIN libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+        /usr/local/lib /usr/lib
+  NO_DEFAULT_PATH)
+if(MRSLAM_DDS_SECURITY_AUTH_PLUGIN)
+  get_filename_component(MRSLAM_DDS_SECURITY_PLUGIN_DIR ${MRSLAM_DDS_SECURITY_AUTH_PLUGIN} DIRECTORY)
+else()
+  message(WARNING "Cyclone's DDS Security plugins not found: services need dds.security.plugin_dir")
+  set(MRSLAM_DDS_SECURITY_PLUGIN_DIR "")
+endif()
 
 # Flags for code we write (generated code is compiled without them).
 function(mrslam_target_defaults target)

@@ -11,6 +11,8 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   # maths, configuration and file formats, logging, command lines
   libeigen3-dev libprotobuf-dev protobuf-compiler libspdlog-dev libcli11-dev zlib1g-dev
+  # DDS Security: certificates' dates read by the services, the keystore made by openssl
+  libssl-dev openssl
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # network namespaces for the two-host rig; /usr/bin/time for peak-memory figures

@@ -6,7 +6,11 @@
 #   (map, trajectory and ground truth), logs/ (one log per service).
 #
 #   deploy/up.sh [--rate X] [--out DIR] [--scenario NAME] [--domain N] [--no-build]
+#                [--no-security]
 #
+# DDS Security is on: every service authenticates with its own identity from OUT/keystore
+# (made by deploy/security/make-keystore.sh from deploy/security/policy.txt; the CA is
+# kept between runs), and every topic is encrypted. --no-security runs without it.
 # --rate 1 (default) is real time: the loop run lasts about 4 minutes; --rate 10 takes
 # about 25 s. Every process is stopped (by PID) when this script ends, however it ends.
 set -euo pipefail
@@ -17,6 +21,7 @@ out=out
 scenario=loop
 domain=42
 build=1
+security=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --rate) rate="$2"; shift ;;
@@ -24,7 +29,8 @@ while [[ $# -gt 0 ]]; do
     --scenario) scenario="$2"; shift ;;
     --domain) domain="$2"; shift ;;
     --no-build) build=0 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    --no-security) security=0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "up.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -46,14 +52,27 @@ cleanup() {
 }
 trap cleanup EXIT
 
+if [[ $security -eq 1 ]]; then
+  deploy/security/make-keystore.sh "$out/keystore" >/dev/null
+fi
+identity() {  # identity NAME: the --set naming NAME's enclave (nothing without security)
+  local host=wheelchair id=${1#mrslam-}
+  id=${id//-/_}
+  [[ $id == map_server || $id == recorder ]] && host=basestation
+  [[ $security -eq 1 ]] && echo "--set=dds.security.enclave=\"$out/keystore/enclaves/$host/$id\""
+  return 0
+}
+
 common=(--domain "$domain")
 start() {  # start NAME ARGS...: runs build/bin/NAME in the background, log in $out/logs
   local name=$1; shift
-  "$bin/$name" "${common[@]}" "$@" >"$out/logs/$name.log" 2>&1 &
+  # shellcheck disable=SC2046  # identity prints one word or none
+  "$bin/$name" "${common[@]}" $(identity "$name") "$@" >"$out/logs/$name.log" 2>&1 &
   pids+=($!)
 }
 
-echo "up.sh: starting the services on DDS domain $domain (loopback)"
+echo "up.sh: starting the services on DDS domain $domain (loopback), DDS Security" \
+  "$([[ $security -eq 1 ]] && echo "on ($out/keystore)" || echo off)"
 start mrslam-map-server --config deploy/config/map_server.pbtxt --map "$out/map.lmap" \
   --svg "$out/map_server.svg"
 start mrslam-recorder --config deploy/config/recorder.pbtxt --out "$out/run.rec"
@@ -63,7 +82,8 @@ start mrslam-estimator --config deploy/config/estimator.pbtxt --trajectory "$out
 sleep 1
 
 echo "up.sh: simulated wheelchair, scenario $scenario, rate ${rate}x"
-"$bin/mrslam-acquisition" "${common[@]}" --config deploy/config/acquisition.pbtxt sim \
+# shellcheck disable=SC2046
+"$bin/mrslam-acquisition" "${common[@]}" $(identity mrslam-acquisition) --config deploy/config/acquisition.pbtxt sim \
   --rate "$rate" --set min_scan_readers=2 --set "scenario=\"$scenario\"" --set "truth_out=\"$out/truth.txt\"" \
   2>&1 | tee "$out/logs/mrslam-acquisition.log" | grep -E "simulated|end of the source|error" || true
 

@@ -9,7 +9,11 @@ mrslam_add_library(dds
     participant.h participant.cc
     qos_profiles.h qos_profiles.cc
     reactor.h reactor.cc
+    security.h security.cc
     typed_entities.h
   PROTOS dds_options.proto
   DEPS mrslam::idl CycloneDDS::ddsc mrslam::sensor mrslam::map mrslam::health mrslam::status
-    mrslam::time mrslam::config)
+    mrslam::time mrslam::config
+  PRIVATE_DEPS OpenSSL::Crypto)
+target_compile_definitions(mrslam_dds PRIVATE
+  MRSLAM_DDS_SECURITY_PLUGIN_DIR="${MRSLAM_DDS_SECURITY_PLUGIN_DIR}")

@@ -4,7 +4,8 @@
 
 namespace mrslam::dds {
 
-Participant::Participant(dds_domainid_t domain_id, const std::string& config)
+Participant::Participant(dds_domainid_t domain_id, const std::string& config,
+                         const dds_qos_t* qos)
     : domain_id_(domain_id) {
   if (!config.empty()) {
     const dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
@@ -16,8 +17,17 @@ Participant::Participant(dds_domainid_t domain_id, const std::string& config)
     }
     if (domain > 0) domain_ = Entity(domain);
   }
-  participant_ = Entity(CheckDds(dds_create_participant(domain_id, nullptr, nullptr),
-                                 "creating a participant on domain " + std::to_string(domain_id)));
+  const dds_entity_t participant = dds_create_participant(domain_id, qos, nullptr);
+  if (participant < 0 && qos != nullptr && dds_qget_prop(qos, "dds.sec.auth.library.path", nullptr)) {
+    // Cyclone says why only in its own trace; the files were checked before.
+    throw DdsError("creating a secure participant on domain " + std::to_string(domain_id) +
+                       " (Cyclone refused the identity, its permissions or the governance: "
+                       "signed by another CA? subject not in the permissions? set "
+                       "CYCLONEDDS_URI tracing to see why)",
+                   participant);
+  }
+  participant_ = Entity(CheckDds(participant, "creating a participant on domain " +
+                                                   std::to_string(domain_id)));
 }
 
 }  // namespace mrslam::dds

@@ -11,11 +11,14 @@ namespace mrslam::dds {
 // the domain is created with that configuration first, so that a test or a service picks
 // its network interfaces without touching the process environment; with an empty one,
 // Cyclone's defaults and CYCLONEDDS_URI apply.
+// `qos` (optional) is the participant's QoS: SecureParticipantQos (security.h) for DDS
+// Security.
 // Precondition: for a given domain id in one process, every Participant passes the same
 // config (the first one creates the domain).
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain_id, const std::string& config = "");
+  explicit Participant(dds_domainid_t domain_id, const std::string& config = "",
+                       const dds_qos_t* qos = nullptr);
 
   dds_entity_t handle() const { return participant_.handle(); }
   dds_domainid_t domain_id() const { return domain_id_; }

@@ -8,14 +8,16 @@
 #
 #   deploy/rig/rig.sh up | down
 #   deploy/rig/rig.sh run [--rate X] [--out DIR] [--unicast] [--cut-at S --cut-for S]
-#                         [--kill-each S]
+#                         [--kill-each S] [--no-security]
 #
 # `run` sets the rig up, runs the simulated loop to the end, optionally cuts the link
 # (ip link set wc0 down) at data-independent wall time S for S seconds, or kills each
 # service in turn with SIGKILL every S seconds and restarts it a second later (the
 # estimator resumes from its checkpoint, the acquisition where its replay was), stops
 # every process cleanly and tears the rig down; outputs and logs go to OUT (default
-# out/rig).
+# out/rig). DDS Security is on: each service authenticates as <service>.<its host> with
+# an identity from OUT/keystore (deploy/security/make-keystore.sh); --no-security runs
+# without it.
 # Needs root (ip netns). RIG_PREFIX (default "") prefixes the namespace names so that
 # parallel runs do not collide.
 set -euo pipefail
@@ -52,7 +54,7 @@ down() {
 }
 
 run() {
-  local rate=10 out=out/rig variant="" cut_at="" cut_for=10 domain=7 kill_every=""
+  local rate=10 out=out/rig variant="" cut_at="" cut_for=10 domain=7 kill_every="" security=1
   while [[ $# -gt 0 ]]; do
     case "$1" in
       --rate) rate="$2"; shift ;;
@@ -62,6 +64,7 @@ run() {
       --cut-for) cut_for="$2"; shift ;;
       --kill-each) kill_every="$2"; shift ;;
       --domain) domain="$2"; shift ;;
+      --no-security) security=0 ;;
       *) echo "rig.sh run: unknown argument $1" >&2; exit 2 ;;
     esac
     shift
@@ -73,6 +76,7 @@ run() {
   mkdir -p "$out/logs"
   rm -f "$out"/map.lmap "$out"/run*.rec "$out"/trajectory.txt "$out"/online.txt \
     "$out"/estimator.checkpoint* "$out"/logs/*.log
+  [[ $security -eq 1 ]] && deploy/security/make-keystore.sh "$out/keystore" >/dev/null
   up
   declare -gA pid=() starts=()
   trap 'for p in "${pid[@]}"; do kill -KILL "$p" 2>/dev/null || true; done; down' EXIT
@@ -82,7 +86,11 @@ run() {
   # logs/NAME.2.log, ...
   start() {
     local name=$1; shift
-    local ns=$WC cfg=$wc_cfg
+    local ns=$WC cfg=$wc_cfg host=wheelchair
+    case $name in mrslam-map-server|mrslam-recorder) host=basestation ;; esac
+    local identity=${name#mrslam-}
+    local enclave="$out/keystore/enclaves/$host/${identity//-/_}"
+    [[ $security -eq 1 ]] && set -- --set "dds.security.enclave=\"$enclave\"" "$@"
     case $name in
       mrslam-map-server) ns=$BS cfg=$bs_cfg; set -- --config deploy/config/map_server.pbtxt \
           --map "$out/map.lmap" --svg "$out/map.svg" "$@" ;;

@@ -54,6 +54,12 @@ int RunService(const std::string& name, const std::string& description, int argc
     std::fprintf(stderr, "%s: %s\n", name.c_str(), status.message().c_str());
     return 2;
   }
+  dds::QosPtr participant_qos;
+  status = ParticipantQosFromOptions(options.dds(), &participant_qos);
+  if (!status.ok()) {
+    logger->critical("{}", status.message());
+    return 1;
+  }
   try {
     // Signals are blocked before DDS starts its threads, so that they all inherit the
     // mask and only the ShutdownSignal thread ever takes SIGINT/SIGTERM.
@@ -65,12 +71,15 @@ int RunService(const std::string& name, const std::string& description, int argc
       if (Service* s = running.load()) s->Stop();
     });
     dds::Participant participant(options.dds().domain_id(),
-                                 ResolveCycloneConfig(options.dds().cyclone_config()));
+                                 ResolveCycloneConfig(options.dds().cyclone_config()),
+                                 participant_qos.get());
     Service service(options, participant);
     running.store(&service);
     if (stop_requested) service.Stop();
-    logger->info("started on domain {} as robot \"{}\"", options.dds().domain_id(),
-                 options.dds().robot_id());
+    logger->info("started on domain {} as robot \"{}\"{}", options.dds().domain_id(),
+                 options.dds().robot_id(),
+                 participant_qos ? ", DDS Security with " + options.dds().security().enclave()
+                                 : ", DDS Security off");
     service.Run();
     running.store(nullptr);
     logger->info("stopped");

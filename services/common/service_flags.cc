@@ -1,5 +1,6 @@
 #include "services/common/service_flags.h"
 
+#include <chrono>
 #include <filesystem>
 
 #include "common/config/options_loader.h"
@@ -58,6 +59,26 @@ std::string ResolveCycloneConfig(const std::string& config) {
   const std::string path = config.substr(scheme.size());
   if (!path.empty() && path[0] == '/') return config;
   return scheme + std::filesystem::absolute(path).lexically_normal().string();
+}
+
+Status ParticipantQosFromOptions(const DdsOptions& options, dds::QosPtr* qos) {
+  qos->reset();
+  const DdsSecurityOptions& security = options.security();
+  if (security.enclave().empty()) return Status::Ok();
+  dds::SecurityEnclave enclave;
+  if (Status s = dds::LoadSecurityEnclave(security.enclave(), std::chrono::system_clock::now(),
+                                          &enclave);
+      !s.ok()) {
+    return s;
+  }
+  const std::string plugin_dir =
+      security.plugin_dir().empty() ? dds::DefaultSecurityPluginDir() : security.plugin_dir();
+  if (plugin_dir.empty()) {
+    return Status::Error(
+        "DDS Security: the build found no Cyclone security plugins; set dds.security.plugin_dir");
+  }
+  *qos = dds::SecureParticipantQos(enclave, plugin_dir);
+  return Status::Ok();
 }
 
 }  // namespace mrslam

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/dds/dds_options.pb.h"
+#include "common/dds/security.h"
 #include "common/logging/logging_options.pb.h"
 #include "common/status/status.h"
 
@@ -40,6 +41,10 @@ Status CreateLoggerFromOptions(const std::string& service, const ServiceFlags& f
 // The Cyclone config for dds_create_domain: a relative "file://x.xml" is made absolute
 // (services are started from the repository or install root).
 std::string ResolveCycloneConfig(const std::string& config);
+
+// The participant QoS of `options.security`: null when security is off (no enclave);
+// otherwise the enclave's files checked now (an error names the file).
+Status ParticipantQosFromOptions(const DdsOptions& options, dds::QosPtr* qos);
 
 }  // namespace mrslam
 

@@ -30,6 +30,10 @@ if(TARGET mrslam-estimator)
   mrslam_add_test(services_in_process_test SOURCES services_in_process_test.cc
     DEPS mrslam::line_extractor_service mrslam::map_server_service mrslam::recorder_service
       mrslam::acquisition_service LABELS "integration;dds")
+  mrslam_add_test(security_test SOURCES security_test.cc
+    DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 180)
+  add_dependencies(security_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
+    mrslam-map-server mrslam-pose-listener dds_peer)
   mrslam_add_test(command_line_test SOURCES command_line_test.cc LABELS "integration")
   add_dependencies(command_line_test mrslam-acquisition mrslam-estimator mrslam_cli)
 endif()

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   int linger_ms = 0;
   int deadline_ms = 0;
   int wait_match_ms = 10000;
+  std::string robot_id = "test_robot";
   app.add_option("--domain", domain)->required();
   app.add_option("--config", config, "Cyclone XML text or file:// URI");
   app.add_option("--count", count, "samples to write; 0: until killed");
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--linger-ms", linger_ms, "stay alive this long after the last sample");
   app.add_option("--deadline-ms", deadline_ms, "offer this deadline instead of the profile's");
   app.add_option("--wait-match-ms", wait_match_ms);
+  app.add_option("--robot-id", robot_id, "the key of the samples");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -51,7 +53,7 @@ int main(int argc, char** argv) {
       sample.stamp = mrslam::Time::FromNanoseconds(1000000000LL + i * period_ms * 1000000LL);
       sample.odom_from_robot = mrslam::Pose2D(0.01 * i, 0.0, 0.0);
       mrslam_WheelOdometry msg;
-      mrslam::dds::ToIdl(sample, "test_robot", &msg);
+      mrslam::dds::ToIdl(sample, robot_id, &msg);
       const mrslam::Status status = writer.Write(msg);
       if (!status.ok()) {
         std::fprintf(stderr, "%s\n", status.message().c_str());

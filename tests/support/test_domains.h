@@ -38,6 +38,9 @@ enum TestDomain : int {
   kRecorderInProcessDomain = 146,
   kAcquisitionInProcessDomain = 147,
   kTwoWritersDomain = 148,
+  kSecurityObserverDomain = 149,
+  kSecurityStrangerDomain = 150,
+  kSecurityImpostorDomain = 151,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
