@@ -12,10 +12,11 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
  && cmake --install /build --prefix /opt/mrslam
 
 FROM debian:bookworm-slim AS runtime
-# The shared libraries the binaries link (Cyclone DDS, Protobuf, spdlog/fmt).
+# The shared libraries the binaries link (Cyclone DDS with its security plugins, Protobuf,
+# spdlog/fmt, OpenSSL).
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends \
-      libddsc0debian libprotobuf32 libspdlog1.10 libfmt9 \
+      libddsc0debian libprotobuf32 libspdlog1.10 libfmt9 libssl3 \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/mrslam /opt/mrslam
 COPY deploy /opt/mrslam/deploy

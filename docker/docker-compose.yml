@@ -1,7 +1,10 @@
 # The two-host split of deploy/rig/rig.sh in containers: the same commands, the same
 # configs (deploy/config/*.pbtxt) and the same Cyclone XML (deploy/cyclonedds/<host>.xml),
 # on a network with the rig's subnet, and a volume for the maps and recordings.
+#   deploy/security/make-keystore.sh docker/keystore   # DDS Security: identities, once
 #   docker compose -f docker/docker-compose.yml up
+# Every service authenticates with its identity from docker/keystore (mounted read-only)
+# and every topic is encrypted, as in deploy/up.sh and the rig.
 # (Not run here: these machines have no Docker engine. tests/system/compose_test.sh checks
 # that this file stays consistent with the rig.)
 x-mrslam: &mrslam
@@ -11,6 +14,7 @@ x-mrslam: &mrslam
     dockerfile: docker/Dockerfile
   volumes:
     - mrslam-data:/data
+    - ./keystore:/keystore:ro
   # A crashed service comes back on its own (the rig's kill test does this by hand): the map
   # server reloads /data/map.lmap, the estimator resumes from its checkpoint.
   restart: on-failure
@@ -21,6 +25,7 @@ services:
     networks: {rig: {ipv4_address: 10.250.0.3}}
     command: >-
       mrslam-map-server --config deploy/config/map_server.pbtxt --domain 7
+      --set dds.security.enclave=/keystore/enclaves/basestation/map_server
       --set dds.cyclone_config="file://deploy/cyclonedds/basestation.xml"
       --map /data/map.lmap --svg /data/map.svg
   basestation-recorder:
@@ -28,6 +33,7 @@ services:
     network_mode: "service:basestation-map-server"
     command: >-
       mrslam-recorder --config deploy/config/recorder.pbtxt --domain 7
+      --set dds.security.enclave=/keystore/enclaves/basestation/recorder
       --set dds.cyclone_config="file://deploy/cyclonedds/basestation.xml"
       --out /data/run.rec
   wheelchair-line-extractor:
@@ -35,12 +41,14 @@ services:
     networks: {rig: {ipv4_address: 10.250.0.2}}
     command: >-
       mrslam-line-extractor --config deploy/config/line_extractor.pbtxt --domain 7
+      --set dds.security.enclave=/keystore/enclaves/wheelchair/line_extractor
       --set dds.cyclone_config="file://deploy/cyclonedds/wheelchair.xml"
   wheelchair-estimator:
     <<: *mrslam
     network_mode: "service:wheelchair-line-extractor"
     command: >-
       mrslam-estimator --config deploy/config/estimator.pbtxt --domain 7
+      --set dds.security.enclave=/keystore/enclaves/wheelchair/estimator
       --set dds.cyclone_config="file://deploy/cyclonedds/wheelchair.xml"
       --trajectory /data/trajectory.txt --checkpoint /data/estimator.checkpoint
   wheelchair-acquisition:
@@ -53,7 +61,8 @@ services:
     command: >-
       mrslam-acquisition --domain 7
       --set dds.cyclone_config="file://deploy/cyclonedds/wheelchair.xml"
-      --config deploy/config/acquisition.pbtxt sim --rate 10
+      --config deploy/config/acquisition.pbtxt
+      --set dds.security.enclave=/keystore/enclaves/wheelchair/acquisition sim --rate 10
 
 networks:
   rig:

@@ -27,6 +27,13 @@ for host in wheelchair basestation; do
   check "$host: the rig gives it $address" "grep -q 'addr add $address/29' $rig"
   check "$host: compose gives it $address" "grep -q 'ipv4_address: $address' $compose"
 done
+for service in mrslam-acquisition mrslam-line-extractor mrslam-estimator mrslam-map-server mrslam-recorder; do
+  enclave=$(grep -A4 "^ *$service " "$compose" | grep -o 'dds.security.enclave=/keystore/enclaves/[a-z_]*/[a-z_]*' | head -1)
+  identity=${enclave##*/}
+  check "$service: DDS Security with its own identity (${identity:-none})" \
+    "[[ -n '$identity' && '$identity' == \$(echo ${service#mrslam-} | tr - _) ]] && grep -q '^$identity ' deploy/security/policy.txt"
+done
+check "compose mounts the keystore read-only" "grep -q -- '- ./keystore:/keystore:ro' $compose"
 check "compose uses the rig's subnet 10.250.0.0/29" "grep -q 'subnet: 10.250.0.0/29' $compose"
 check "Dockerfile is multi-stage on bookworm" "[[ \$(grep -c '^FROM debian:bookworm' docker/Dockerfile) -ge 2 ]]"
 check "Dockerfile installs with deploy/install-deps.sh" "grep -q 'RUN /src/deploy/install-deps.sh' docker/Dockerfile"
