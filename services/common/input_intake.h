@@ -9,8 +9,10 @@
 // and a sample its consumer refused (counted late and logged). What a service then does
 // with a good sample (the estimator's stamp checks, its fusion) stays the service's own.
 
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "common/dds/conversions.h"
@@ -44,6 +46,14 @@ class InputIntake {
     return false;
   }
 
+  // Whether to take a sample of `topic` from the writer `info` names. With one writer
+  // alive, always. With two or more sending this robot's input (a second odometry source,
+  // a stray replay), only the one whose GUID is smallest, as DDS's exclusive ownership
+  // breaks ties, so that which one is fused does not depend on who came first; the
+  // others' samples are counted dropped and logged. `reader` is the input's reader.
+  bool FromChosenWriter(const std::string& topic, dds_entity_t reader,
+                        const dds_sample_info_t& info);
+
   // Counts the samples that `seq` says were lost before it on `topic`, logging them.
   // Returns how many.
   uint64_t CountLost(const std::string& topic, uint64_t seq);
@@ -59,6 +69,9 @@ class InputIntake {
   InputMonitor* monitor_;
   IncompatibleQosWatch* qos_;
   RateLimitedLog* warnings_;
+  using Guid = std::array<unsigned char, 16>;
+  // Per topic: the writers that have sent this robot's samples, by handle.
+  std::map<std::string, std::map<dds_instance_handle_t, Guid>> writers_;
 };
 
 }  // namespace mrslam

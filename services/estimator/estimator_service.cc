@@ -55,6 +55,9 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
                                               options.logging().warn_interval_s() * 1000))) {
   limits_.max_future = Duration::Seconds(options.max_future_s());
   limits_.max_age = Duration::Seconds(options.max_age_s());
+  plausible_.max_speed_mps = options.max_speed_mps();
+  plausible_.max_yaw_rate_rps = options.max_yaw_rate_rps();
+  plausible_.max_line_range_m = options.max_line_range_m();
   monitor_.AddInput(kOdometry, /*required=*/true);
   monitor_.AddInput(kGyro, /*required=*/false);
   monitor_.AddInput(kLines, /*required=*/true);
@@ -65,14 +68,20 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
         std::pair{lines_reader_.handle(), kLines}}) {
     intake_.WatchHealth(reader, topic, [this] { PublishHealth(false); });
   }
+  // Of two writers of one input, one is taken (InputIntake::FromChosenWriter).
   reactor_.OnData(odometry_reader_, [this](const mrslam_WheelOdometry& m,
-                                           const dds_sample_info_t&) { OnOdometry(m); });
-  reactor_.OnData(gyro_reader_,
-                  [this](const mrslam_YawRate& m, const dds_sample_info_t&) { OnGyro(m); });
-  reactor_.OnData(lines_reader_,
-                  [this](const mrslam_LineScan& m, const dds_sample_info_t&) { OnLines(m); });
-  reactor_.OnData(scan_reader_,
-                  [this](const mrslam_LaserScan& m, const dds_sample_info_t&) { OnScan(m); });
+                                           const dds_sample_info_t& i) {
+    if (intake_.FromChosenWriter(kOdometry, odometry_reader_.handle(), i)) OnOdometry(m);
+  });
+  reactor_.OnData(gyro_reader_, [this](const mrslam_YawRate& m, const dds_sample_info_t& i) {
+    if (intake_.FromChosenWriter(kGyro, gyro_reader_.handle(), i)) OnGyro(m);
+  });
+  reactor_.OnData(lines_reader_, [this](const mrslam_LineScan& m, const dds_sample_info_t& i) {
+    if (intake_.FromChosenWriter(kLines, lines_reader_.handle(), i)) OnLines(m);
+  });
+  reactor_.OnData(scan_reader_, [this](const mrslam_LaserScan& m, const dds_sample_info_t& i) {
+    if (intake_.FromChosenWriter(kScan, scan_reader_.handle(), i)) OnScan(m);
+  });
   reactor_.OnData(clock_reader_,
                   [this](const mrslam_Clock& m, const dds_sample_info_t&) { OnClock(m); });
   if (!options.online_trajectory_out().empty()) {
@@ -184,6 +193,7 @@ bool EstimatorService::AcceptStamp(const char* topic, Time stamp) {
     const StampVerdict verdict = CheckStamp(stamp, *reference, limits_);
     if (verdict != StampVerdict::kOk) {
       intake_.Dropped(topic, Status::Error(StampVerdictName(verdict)));
+      if (verdict == StampVerdict::kFromTheFarPast) OnFarPast(topic, stamp);
       return false;
     }
   }
@@ -195,8 +205,45 @@ bool EstimatorService::AcceptStamp(const char* topic, Time stamp) {
   return true;
 }
 
+bool EstimatorService::Plausible(const char* topic, const Status& check) {
+  if (check.ok()) return true;
+  ++implausible_;
+  intake_.Dropped(topic, check);
+  return false;
+}
+
+void EstimatorService::OnFarPast(const char* topic, Time stamp) {
+  if (std::string_view(topic) != kOdometry && std::string_view(topic) != kLines) return;
+  if (!clock_guard_.OnFarPastSample(stamp)) return;
+  spdlog::warn("{}: the sensors' time jumped back to {:.3f} s from {:.3f} s: the estimator starts "
+               "again there (as robot_localization resets on a jump back in time)",
+               topic, stamp.seconds(), data_time_ ? data_time_->seconds() : 0.0);
+  clock_guard_.Rebase(stamp);
+  last_clock_jump_ = std::chrono::steady_clock::now();
+  data_time_.reset();
+  clock_in_batch_.reset();
+  last_odometry_.reset();
+  if (!mcl_) {
+    StartEstimator(nullptr);
+  } else if (known_map_) {
+    StartEstimator(&*known_map_);
+  }
+}
+
 void EstimatorService::Advance(Time now) {
   if (data_time_ && now <= *data_time_) return;
+  if (!clock_guard_.AcceptTick(now)) {
+    if (const std::optional<Duration> lead = clock_guard_.last_jump_lead();
+        lead && clock_guard_.clock_jumps() > clock_jumps_reported_) {
+      clock_jumps_reported_ = clock_guard_.clock_jumps();
+      last_clock_jump_ = std::chrono::steady_clock::now();
+      monitor_.OnDropped(kClock);
+      warnings_.Warn("clock jump", std::string(kClock) + ": a tick " +
+                                       std::to_string(lead->seconds()) +
+                                       " s ahead of the sensors: not applied (clock jump)");
+    }
+    return;
+  }
   data_time_ = now;
   if (estimator_ && options_.time_source() == EstimatorServiceOptions::DATA_CLOCK) {
     (void)Timed([&] {
@@ -221,7 +268,13 @@ void EstimatorService::FuseOdometry(const OdometrySample& sample) {
     MaybeResume(nullptr);
     return;
   }
+  if (!Plausible(kOdometry, CheckOdometry(sample, last_odometry_ ? &*last_odometry_ : nullptr,
+                                          plausible_))) {
+    return;
+  }
   if (!AcceptStamp(kOdometry, sample.stamp)) return;
+  clock_guard_.OnSensorSample(sample.stamp);
+  last_odometry_ = sample;
   monitor_.OnSample(kOdometry, sample.stamp);
   if (!options_.checkpoint_file().empty()) resume_.AddOdometry(sample);
   status = Timed([&] { return estimator_->AddOdometry(sample); });
@@ -236,7 +289,9 @@ void EstimatorService::OnGyro(const mrslam_YawRate& msg) {
 
 void EstimatorService::FuseGyro(const YawRateSample& sample) {
   intake_.CountLost(kGyro, sample.seq);
+  if (!Plausible(kGyro, CheckYawRate(sample, plausible_))) return;
   if (!AcceptStamp(kGyro, sample.stamp)) return;
+  clock_guard_.OnSensorSample(sample.stamp);
   monitor_.OnSample(kGyro, sample.stamp);
   const Status status = Timed([&] { return estimator_->AddGyro(sample); });
   if (!status.ok()) intake_.Refused(kGyro, status);
@@ -250,7 +305,9 @@ void EstimatorService::OnLines(const mrslam_LineScan& msg) {
 
 void EstimatorService::FuseLines(LineScan lines) {
   intake_.CountLost(kLines, lines.seq);
+  if (!Plausible(kLines, CheckLines(lines, plausible_))) return;
   if (!AcceptStamp(kLines, lines.stamp)) return;
+  clock_guard_.OnSensorSample(lines.stamp);
   monitor_.OnSample(kLines, lines.stamp);
   const Status status = Timed([&] { return estimator_->AddLines(std::move(lines)); });
   if (!status.ok()) intake_.Refused(kLines, status);
@@ -296,8 +353,17 @@ void EstimatorService::FuseArrivals() {
   std::vector<Arrival> batch;
   batch.swap(arrived_);
   clock_in_batch_.reset();
+  // Only a tick the clock guard would take: a forged one far ahead must not make this
+  // wake's samples "from the far past".
+  std::optional<Time> newest_sensor;
   for (const Arrival& a : batch) {
-    if (a.kind == Arrival::kClock && (!clock_in_batch_ || a.stamp > *clock_in_batch_)) {
+    if (a.kind != Arrival::kClock && (!newest_sensor || a.stamp > *newest_sensor)) {
+      newest_sensor = a.stamp;
+    }
+  }
+  for (const Arrival& a : batch) {
+    if (a.kind == Arrival::kClock && (!clock_in_batch_ || a.stamp > *clock_in_batch_) &&
+        clock_guard_.WithinLead(a.stamp, newest_sensor)) {
       clock_in_batch_ = a.stamp;
     }
   }
@@ -346,7 +412,8 @@ void EstimatorService::OnMap(const mrslam_LineMap& msg) {
     return;
   }
   spdlog::info("MCL: known map version {} with {} landmarks", map.version, map.landmarks.size());
-  StartEstimator(&map);
+  known_map_ = map;
+  StartEstimator(&*known_map_);
 }
 
 void EstimatorService::PublishPose(PoseEstimate pose) {
@@ -428,6 +495,12 @@ void EstimatorService::PublishHealth(bool force) {
     report.message += std::string(report.message.empty() ? "" : "; ") +
                       (resume_.resuming() ? "resuming from the checkpoint" : "waiting for the map");
   }
+  if (std::chrono::steady_clock::now() - last_clock_jump_ < std::chrono::seconds(5)) {
+    report.state = ServiceState::kDegraded;
+    report.message += std::string(report.message.empty() ? "" : "; ") +
+                      std::to_string(clock_guard_.clock_jumps()) + " clock jumps refused, " +
+                      std::to_string(clock_guard_.rebases()) + " jumps back in time";
+  }
   report.inputs = monitor_.Inputs();
   // The compute a line scan costs here (predictions to its stamp and the update).
   report.latency_p50_ms = update_time_.Percentile(0.5);
@@ -463,7 +536,10 @@ void EstimatorService::PublishHealth(bool force) {
         {"lost_scan", static_cast<double>(monitor_.lost(kScan))},
         {"lost_lines", static_cast<double>(monitor_.lost(kLines))},
         {"poses_published", static_cast<double>(poses_published_)},
-        {"held_poses", static_cast<double>(held_poses_total_)}};
+        {"held_poses", static_cast<double>(held_poses_total_)},
+        {"implausible_samples", static_cast<double>(implausible_)},
+        {"clock_jumps", static_cast<double>(clock_guard_.clock_jumps())},
+        {"time_rebases", static_cast<double>(clock_guard_.rebases())}};
     for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);
   }
   health_.MaybePublish(report, WallClockNow(), force);

@@ -16,7 +16,9 @@
 #include "common/estimator/estimator_resume.h"
 #include "common/estimator/slam_estimator.h"
 #include "common/eval/trajectory.h"
+#include "common/health/data_clock_guard.h"
 #include "common/health/input_monitor.h"
+#include "common/health/plausibility.h"
 #include "common/health/latency_tracker.h"
 #include "common/logging/logging.h"
 #include "services/common/health_publisher.h"
@@ -44,11 +46,17 @@ class EstimatorService {
   void SpinOnce(Duration timeout);
 
   const InputMonitor& inputs() const { return monitor_; }
+  const DataClockGuard& clock_guard() const { return clock_guard_; }
+  uint64_t implausible_samples() const { return implausible_; }
   const SlamEstimator* estimator() const { return estimator_.get(); }
   uint64_t poses_published() const { return poses_published_; }
 
  private:
   bool AcceptStamp(const char* topic, Time stamp);
+  // A sample beyond the plausibility limits: dropped, counted and named.
+  bool Plausible(const char* topic, const Status& check);
+  // Odometry and line scans refused as from the far past: a run of them starts again.
+  void OnFarPast(const char* topic, Time stamp);
   void OnOdometry(const mrslam_WheelOdometry& msg);
   void OnGyro(const mrslam_YawRate& msg);
   void OnLines(const mrslam_LineScan& msg);
@@ -122,6 +130,14 @@ class EstimatorService {
   InputMonitor monitor_;
   LatencyTracker update_time_;
   StampLimits limits_;
+  PlausibilityLimits plausible_;
+  DataClockGuard clock_guard_{Duration::Seconds(options_.max_future_s()),
+                              options_.rebase_after_samples()};
+  std::chrono::steady_clock::time_point last_clock_jump_{};
+  uint64_t implausible_ = 0;
+  uint64_t clock_jumps_reported_ = 0;
+  std::optional<OdometrySample> last_odometry_;  // the last taken, for the speed between poses
+  std::optional<LineMap> known_map_;  // MCL's map, kept to start again on a jump back
   std::optional<Time> data_time_;
   std::optional<PoseEstimate> last_pose_;
   std::ofstream online_trajectory_;

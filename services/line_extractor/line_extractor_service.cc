@@ -25,8 +25,9 @@ LineExtractorService::LineExtractorService(const LineExtractorServiceOptions& op
                                               options.logging().warn_interval_s() * 1000))),
       extractor_(options.extraction()) {
   monitor_.AddInput(kScanTopic, /*required=*/true);
-  reactor_.OnData(scan_reader_,
-                  [this](const mrslam_LaserScan& msg, const dds_sample_info_t&) { OnScan(msg); });
+  reactor_.OnData(scan_reader_, [this](const mrslam_LaserScan& msg, const dds_sample_info_t& i) {
+    if (intake_.FromChosenWriter(kScanTopic, scan_reader_.handle(), i)) OnScan(msg);
+  });
   intake_.WatchHealth(scan_reader_.handle(), kScanTopic, [this] { PublishHealth(false); });
   incompatible_qos_.WatchWriter(lines_writer_.handle(), lines_topic_.name());
   PublishHealth(true);

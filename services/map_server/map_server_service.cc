@@ -1,5 +1,8 @@
 #include "services/map_server/map_server_service.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
@@ -46,7 +49,7 @@ MapServerService::MapServerService(const MapServerOptions& options,
   if (mapping) {
     monitor_.AddInput(kMapUpdate, /*required=*/false);
     reactor_.OnData(map_update_reader_,
-                    [this](const mrslam_LineMap& m, const dds_sample_info_t&) { OnMapUpdate(m); });
+                    [this](const mrslam_LineMap& m, const dds_sample_info_t& i) { OnMapUpdate(m, i); });
     reactor_.OnLivelinessChanged(map_update_reader_.handle(),
                                  [this](const dds_liveliness_changed_status_t& s) {
                                    monitor_.OnWriterAlive(kMapUpdate, s.alive_count > 0);
@@ -62,13 +65,42 @@ MapServerService::MapServerService(const MapServerOptions& options,
   PublishHealth(true);
 }
 
-void MapServerService::OnMapUpdate(const mrslam_LineMap& msg) {
+void MapServerService::Refuse(const std::string& why) {
+  ++refused_updates_;
+  monitor_.OnDropped(kMapUpdate);
+  last_error_ = "refused a map update: " + why;
+  spdlog::warn("{}", last_error_);
+}
+
+bool MapServerService::FromMapOwner(dds_instance_handle_t writer) {
+  if (owner_ && *owner_ != writer) {
+    std::vector<dds_instance_handle_t> matched(64);
+    const dds_return_t n =
+        dds_get_matched_publications(map_update_reader_.handle(), matched.data(), matched.size());
+    matched.resize(n > 0 ? static_cast<size_t>(n) : 0);
+    if (std::find(matched.begin(), matched.end(), *owner_) != matched.end()) return false;
+  }
+  owner_ = writer;  // the first, or the one after the owner is gone (a restarted estimator)
+  return true;
+}
+
+void MapServerService::OnMapUpdate(const mrslam_LineMap& msg, const dds_sample_info_t& info) {
   LineMap update;
   Status status = dds::FromIdl(msg, &update);
   if (status.ok()) status = ValidateLineMap(update);
   if (!status.ok()) {
     monitor_.OnDropped(kMapUpdate);
     spdlog::warn("dropped a map update: {}", status.message());
+    return;
+  }
+  if (map_ && update.version > map_->version + static_cast<uint64_t>(options_.max_version_jump())) {
+    Refuse("version " + std::to_string(update.version) + " jumps more than " +
+           std::to_string(options_.max_version_jump()) + " past the served " +
+           std::to_string(map_->version));
+    return;
+  }
+  if (!FromMapOwner(info.publication_handle)) {
+    Refuse("from a second writer of this robot's map updates, while the estimator's is alive");
     return;
   }
   monitor_.OnSample(kMapUpdate, update.stamp);
@@ -155,6 +187,7 @@ void MapServerService::PublishHealth(bool force) {
           : last_error_;
   report.inputs = monitor_.Inputs();
   report.metrics = {{"map_version", map_ ? static_cast<double>(map_->version) : 0.0},
+                    {"refused_updates", static_cast<double>(refused_updates_)},
                     {"landmarks", map_ ? static_cast<double>(map_->landmarks.size()) : 0.0},
                     {"saves", static_cast<double>(saves_)}};
   for (const auto& m : incompatible_qos_.Metrics()) report.metrics.push_back(m);

@@ -31,9 +31,14 @@ class MapServerService {
 
   const std::optional<LineMap>& map() const { return map_; }
   uint64_t saves() const { return saves_; }
+  uint64_t refused_updates() const { return refused_updates_; }
 
  private:
-  void OnMapUpdate(const mrslam_LineMap& msg);
+  void OnMapUpdate(const mrslam_LineMap& msg, const dds_sample_info_t& info);
+  // Whether `writer` may update the map: the writer of the served map while it is
+  // matched (the robot's estimator), else the first that comes.
+  bool FromMapOwner(dds_instance_handle_t writer);
+  void Refuse(const std::string& why);
   void OnPose(const mrslam_PoseEstimate& msg);
   void Publish();
   void Save();
@@ -54,6 +59,8 @@ class MapServerService {
   InputMonitor monitor_;
 
   std::optional<LineMap> map_;
+  std::optional<dds_instance_handle_t> owner_;  // the writer of the served map
+  uint64_t refused_updates_ = 0;
   std::vector<Eigen::Vector2d> poses_;
   uint64_t versions_since_save_ = 0;
   uint64_t versions_since_svg_ = 0;

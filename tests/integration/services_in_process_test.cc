@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -126,9 +128,35 @@ TEST(ServicesInProcessTest, TwoWritersOfOneRobotsScansAreReportedUntilOneGoes) {
   ASSERT_TRUE(first->Write(msg).ok());
   ASSERT_TRUE(second.Write(msg).ok());
   ASSERT_TRUE(SpinUntil(spin, [&] { return service.inputs().alive_writers("mrslam/scan") == 2; }));
+  // The first sample is taken (one writer known); the second only if its writer's GUID
+  // is the smaller.
+  ASSERT_TRUE(SpinUntil(spin, [&] {
+    const InputHealth& in = service.inputs().input("mrslam/scan");
+    return in.received + in.dropped_samples == 2;
+  }));
   std::string why;
   EXPECT_EQ(service.inputs().State(&why), ServiceState::kDegraded);
   EXPECT_THAT(why, ::testing::HasSubstr("mrslam/scan: 2 writers alive"));
+
+  // Both known: only the one with the smallest GUID is taken, whoever writes first.
+  dds_guid_t first_guid, second_guid;
+  ASSERT_GE(dds_get_guid(first->handle(), &first_guid), 0);
+  ASSERT_GE(dds_get_guid(second.handle(), &second_guid), 0);
+  const bool first_chosen = std::memcmp(first_guid.v, second_guid.v, 16) < 0;
+  for (int k = 1; k <= 5; ++k) {
+    dds::ToIdl(RoomScan(k, 100.0 + k), "wheelchair", &msg);
+    ASSERT_TRUE(second.Write(msg).ok());
+    dds::ToIdl(RoomScan(k, 200.0 + k), "wheelchair", &msg);
+    ASSERT_TRUE(first->Write(msg).ok());
+  }
+  ASSERT_TRUE(SpinUntil(spin, [&] {
+    const InputHealth& in = service.inputs().input("mrslam/scan");
+    return in.received + in.dropped_samples >= 12;
+  }));
+  const InputHealth& scans = service.inputs().input("mrslam/scan");
+  EXPECT_EQ(scans.received, first_chosen ? 6u : 7u);
+  EXPECT_EQ(scans.dropped_samples, first_chosen ? 6u : 5u);
+  EXPECT_EQ(scans.last_stamp, Time::FromSeconds(first_chosen ? 205.0 : 105.0));
   first.reset();  // deleted: its liveliness ends at once
   ASSERT_TRUE(SpinUntil(spin, [&] { return service.inputs().alive_writers("mrslam/scan") == 1; }));
   EXPECT_EQ(service.inputs().State(&why), ServiceState::kOk) << why;
@@ -189,6 +217,51 @@ TEST(ServicesInProcessTest, TheMapServerServesAndSavesNewerMapsAndIgnoresAnOlder
       },
       [&] { return served.has_value(); }));
   EXPECT_EQ(*served, 2u);
+}
+
+// A forged "version 1e9" once took over the served map for the rest of the run.
+TEST(ServicesInProcessTest, TheMapServerTakesUpdatesFromTheEstimatorOnlyAndRefusesVersionJumps) {
+  constexpr int kDomain = testing::kMapOwnerDomain;
+  const std::string dir = TempDir("map_owner");
+  MapServerOptions options = OnDomain<MapServerOptions>(kDomain);
+  options.set_map_file(dir + "/map.lmap");
+  dds::Participant participant(kDomain, testing::LoopbackConfig());
+  MapServerService service(options, participant);
+  dds::Participant peer(kDomain, testing::LoopbackConfig());
+  dds::Topic<mrslam_LineMap> update_topic(peer, dds::topics::kMapUpdate);
+  dds::Writer<mrslam_LineMap> estimator(peer, update_topic);
+  auto spin = [&] { service.SpinOnce(Duration::Milliseconds(20)); };
+  ASSERT_TRUE(SpinUntil(spin, [&] { return estimator.MatchedReaders() > 0; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::vector<mrslam_Landmark> storage;
+  mrslam_LineMap msg;
+  auto send = [&](dds::Writer<mrslam_LineMap>& writer, uint64_t version, double stamp) {
+    dds::ToIdl(OneWallMap(version, stamp), "wheelchair", &storage, &msg);
+    ASSERT_TRUE(writer.Write(msg).ok());
+  };
+  send(estimator, 5, 50.0);
+  ASSERT_TRUE(SpinUntil(spin, [&] { return service.map() && service.map()->version == 5; }));
+
+  // Another writer of the same robot's updates, while the estimator's is alive.
+  {
+    dds::Participant stranger(kDomain, testing::LoopbackConfig());
+    dds::Topic<mrslam_LineMap> stranger_topic(stranger, dds::topics::kMapUpdate);
+    dds::Writer<mrslam_LineMap> forger(stranger, stranger_topic);
+    ASSERT_TRUE(SpinUntil(spin, [&] { return forger.MatchedReaders() > 0; }));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // Keep last 1: each is taken before the next is sent.
+    send(forger, 1000000000, 60.0);
+    ASSERT_TRUE(SpinUntil(spin, [&] { return service.refused_updates() >= 1; }));
+    send(forger, 6, 61.0);
+    ASSERT_TRUE(SpinUntil(spin, [&] { return service.refused_updates() >= 2; }));
+    EXPECT_EQ(service.map()->version, 5u);
+  }
+  // The estimator's own jump is refused too; its next version is taken.
+  send(estimator, 5 + 1001, 70.0);
+  ASSERT_TRUE(SpinUntil(spin, [&] { return service.refused_updates() >= 3; }));
+  send(estimator, 7, 71.0);
+  ASSERT_TRUE(SpinUntil(spin, [&] { return service.map()->version == 7; }));
+  EXPECT_EQ(service.refused_updates(), 3u);
 }
 
 TEST(ServicesInProcessTest, TheRecorderWritesEverySampleItHearsToARecordingThatReadsBack) {

@@ -1,0 +1,29 @@
+#ifndef MRSLAM_COMMON_HEALTH_PLAUSIBILITY_H_
+#define MRSLAM_COMMON_HEALTH_PLAUSIBILITY_H_
+
+// What an input of an indoor wheelchair can be: a sample outside these limits is a buggy
+// or misconfigured peer (or a forger), not motion or a wall, and is dropped, counted and
+// named before it reaches the filter (119 odometry samples at 50 m/s took a run's error
+// from 0.06 to 177 m; line scans with rho at 10 km, to 12.5 m). Pure functions.
+
+#include "common/sensor/sensor_data.h"
+#include "common/status/status.h"
+
+namespace mrslam {
+
+struct PlausibilityLimits {
+  double max_speed_mps = 5.0;        // |v|, each wheel, and the speed between two poses
+  double max_yaw_rate_rps = 10.0;    // |w|, a gyro, and the turn between two poses
+  double max_line_range_m = 100.0;   // a line's rho and its end points from the laser
+};
+
+// `previous`: the last odometry sample taken from this input (nullptr: none yet), for the
+// speed its integrated pose implies.
+Status CheckOdometry(const OdometrySample& sample, const OdometrySample* previous,
+                     const PlausibilityLimits& limits);
+Status CheckYawRate(const YawRateSample& sample, const PlausibilityLimits& limits);
+Status CheckLines(const LineScan& scan, const PlausibilityLimits& limits);
+
+}  // namespace mrslam
+
+#endif  // MRSLAM_COMMON_HEALTH_PLAUSIBILITY_H_
