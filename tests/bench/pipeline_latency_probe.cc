@@ -3,7 +3,8 @@
 // this one process (one clock). Run by deploy/latency.sh; prints p50/p99/max in ms, and
 // the compute inside (the line extractor's and the estimator's own latency, from their
 // health), so that what the transport and the scheduling add can be read off.
-//   pipeline_latency_probe DOMAIN SECONDS
+//   pipeline_latency_probe DOMAIN SECONDS [ENCLAVE]
+// ENCLAVE: a DDS Security identity that may read scan, pose and health (the recorder's).
 
 #include <algorithm>
 #include <chrono>
@@ -14,6 +15,7 @@
 #include "common/dds/conversions.h"
 #include "common/dds/participant.h"
 #include "common/dds/reactor.h"
+#include "common/dds/security.h"
 #include "common/dds/typed_entities.h"
 
 int main(int argc, char** argv) {
@@ -24,7 +26,18 @@ int main(int argc, char** argv) {
   }
   const int domain = std::atoi(argv[1]);
   const double seconds = std::atof(argv[2]);
-  dds::Participant participant(domain);  // CYCLONEDDS_URI picks the interfaces
+  dds::QosPtr secure;
+  if (argc > 3) {
+    dds::SecurityEnclave enclave;
+    const Status loaded = dds::LoadSecurityEnclave(argv[3], std::chrono::system_clock::now(), &enclave);
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "%s\n", loaded.message().c_str());
+      return 1;
+    }
+    secure = dds::SecureParticipantQos(enclave, dds::DefaultSecurityPluginDir());
+  }
+  // CYCLONEDDS_URI picks the interfaces.
+  dds::Participant participant(domain, "", secure.get());
   dds::Topic<mrslam_LaserScan> scan_topic(participant, dds::topics::kScan);
   dds::Topic<mrslam_PoseEstimate> pose_topic(participant, dds::topics::kPose);
   dds::Reader<mrslam_LaserScan> scans(participant, scan_topic);
