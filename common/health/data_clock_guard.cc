@@ -3,7 +3,9 @@
 namespace mrslam {
 
 bool DataClockGuard::AcceptTick(Time tick) {
-  if (!newest_sensor_) return false;
+  // Before any sensor sample there is nothing to lead: a forged first tick makes the real
+  // samples "from the far past", and their run starts again at their time.
+  if (!newest_sensor_) return true;
   if (tick <= *newest_sensor_ + max_lead_) return true;
   ++clock_jumps_;
   last_jump_lead_ = tick - *newest_sensor_;

@@ -6,7 +6,7 @@
 // one hour ahead, taken as it came, made every real sample "from the far past" until
 // the estimator was restarted. So:
 //  - a clock tick further than `max_lead` ahead of the newest sensor sample taken is a
-//    jump: it is not applied, and counted (before any sensor sample, ticks wait);
+//    jump: it is not applied, and counted (before any sensor sample, ticks are taken);
 //  - sensor samples that keep coming from the far past, `rebase_after` in a row with none
 //    taken between them and each newer than the one before, are a jump of the sensors'
 //    own time (a replay started over, a sensor clock reset): the service starts again at

@@ -40,23 +40,9 @@ Status CheckOdometry(const OdometrySample& sample, const OdometrySample* previou
       }
     }
   }
-  if (sample.odom_from_robot && previous != nullptr && previous->odom_from_robot &&
-      sample.stamp > previous->stamp) {
-    // Over at least 50 ms, so that two samples close in time with the pose's rounding
-    // between them are not a spike of speed.
-    const double dt = std::max(SecondsBetween(previous->stamp, sample.stamp), 0.05);
-    const Pose2D& a = *previous->odom_from_robot;
-    const Pose2D& b = *sample.odom_from_robot;
-    const double speed = std::hypot(b.x - a.x, b.y - a.y) / dt;
-    const double turn = std::abs(AngleDifference(b.theta, a.theta)) / dt;
-    if (Beyond(speed, limits.max_speed_mps)) {
-      return Status::Error(Format("speed between poses", speed, "m/s", limits.max_speed_mps));
-    }
-    if (Beyond(turn, limits.max_yaw_rate_rps)) {
-      return Status::Error(
-          Format("turn between poses", turn, "rad/s", limits.max_yaw_rate_rps));
-    }
-  }
+  // The integrated pose is not checked: real odometry jumps (intel.clf has a step of
+  // 6 m/s between two poses), and the filter's motion model copes with one.
+  (void)previous;
   return Status::Ok();
 }
 

@@ -12,13 +12,13 @@
 namespace mrslam {
 
 struct PlausibilityLimits {
-  double max_speed_mps = 5.0;        // |v|, each wheel, and the speed between two poses
-  double max_yaw_rate_rps = 10.0;    // |w|, a gyro, and the turn between two poses
+  double max_speed_mps = 5.0;        // |v|, each wheel
+  double max_yaw_rate_rps = 10.0;    // |w|, a gyro
   double max_line_range_m = 100.0;   // a line's rho and its end points from the laser
 };
 
-// `previous`: the last odometry sample taken from this input (nullptr: none yet), for the
-// speed its integrated pose implies.
+// `previous`: the last odometry sample taken from this input (nullptr: none yet); kept for
+// checks across samples, none of which holds on real logs yet (see the .cc).
 Status CheckOdometry(const OdometrySample& sample, const OdometrySample* previous,
                      const PlausibilityLimits& limits);
 Status CheckYawRate(const YawRateSample& sample, const PlausibilityLimits& limits);

@@ -9,7 +9,7 @@ Time At(double s) { return Time::FromSeconds(s); }
 
 TEST(DataClockGuardTest, TicksFollowTheSensorsWithinTheLead) {
   DataClockGuard guard(Duration::Seconds(5.0), 20);
-  EXPECT_FALSE(guard.AcceptTick(At(100.0))) << "before any sensor sample, ticks wait";
+  EXPECT_TRUE(guard.AcceptTick(At(100.0))) << "before any sensor sample, ticks are taken";
   EXPECT_EQ(guard.clock_jumps(), 0u);
   guard.OnSensorSample(At(100.0));
   EXPECT_TRUE(guard.AcceptTick(At(100.01)));

@@ -39,15 +39,11 @@ TEST(PlausibilityTest, ForgedSpeedsAreNamed) {
   EXPECT_FALSE(CheckOdometry(s, nullptr, limits).ok());
 }
 
-TEST(PlausibilityTest, PoseThatJumpsIsImplausibleButCloseSamplesAreNot) {
+// Real odometry jumps (intel.clf: 6 m/s between two integrated poses): not refused.
+TEST(PlausibilityTest, AJumpOfTheIntegratedPoseIsNotRefused) {
   const PlausibilityLimits limits;
   const OdometrySample a = Odometry(10.0, 0.0, 0.0);
-  EXPECT_NE(CheckOdometry(Odometry(10.1, 3.0, 0.0), &a, limits).message().find("speed between"),
-            std::string::npos);
-  EXPECT_NE(CheckOdometry(Odometry(10.1, 0.0, 2.0), &a, limits).message().find("turn between"),
-            std::string::npos);
-  // 1 mm of rounding 1 ms apart is not 1 m/s... it is judged over 50 ms at least.
-  EXPECT_TRUE(CheckOdometry(Odometry(10.001, 0.002, 0.0), &a, limits).ok());
+  EXPECT_TRUE(CheckOdometry(Odometry(10.1, 0.6, 0.0), &a, limits).ok());
 }
 
 TEST(PlausibilityTest, GyroAndLinesOutsideTheBuildingAreNamed) {
