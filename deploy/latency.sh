@@ -23,10 +23,14 @@ out=$(mktemp -d /tmp/latency.XXXXXX)
 export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds/loopback.xml"
 pids=()
 trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done' EXIT
-deploy/security/make-keystore.sh "$out/keystore" >/dev/null
+[[ $security != off ]] && deploy/security/make-keystore.sh "$out/keystore" >/dev/null
 run_once() {  # run_once on|off
-  local secure=$1 s name host
-  enclave() { [[ $secure == on ]] && echo "--set=dds.security.enclave=\"$out/keystore/enclaves/$1\""; return 0; }
+  local secure=$1 s name
+  enclave() {  # enclave SERVICE: its --set with security on, nothing off
+    [[ $secure == on ]] &&
+      echo "--set=dds.security.enclave=\"$(deploy/security/enclave.sh "$out/keystore" "$1")\""
+    return 0
+  }
   echo "== DDS Security $secure"
   pids=()
   for s in "mrslam-map-server --config deploy/config/map_server.pbtxt --map $out/map.lmap" \
@@ -34,21 +38,18 @@ run_once() {  # run_once on|off
            "mrslam-line-extractor --config deploy/config/line_extractor.pbtxt" \
            "mrslam-estimator --config deploy/config/estimator.pbtxt"; do
     name=${s%% *}
-    host=wheelchair
-    [[ $name == mrslam-map-server || $name == mrslam-recorder ]] && host=basestation
-    id=${name#mrslam-}
     # shellcheck disable=SC2046,SC2086
-    build/bin/$s --domain $domain $(enclave "$host/${id//-/_}") >"$out/$name.$secure.log" 2>&1 &
+    build/bin/$s --domain $domain $(enclave "$name") >"$out/$name.$secure.log" 2>&1 &
     pids+=($!)
   done
   sleep 1
   # shellcheck disable=SC2046
   build/bin/mrslam-acquisition --config deploy/config/acquisition.pbtxt --domain $domain \
-    $(enclave wheelchair/acquisition) sim --rate "$rate" --set min_scan_readers=3 \
+    $(enclave mrslam-acquisition) sim --rate "$rate" --set min_scan_readers=3 \
     >"$out/mrslam-acquisition.$secure.log" 2>&1 &
   pids+=($!)
   local probe_enclave=()
-  [[ $secure == on ]] && probe_enclave=("$out/keystore/enclaves/basestation/recorder")
+  [[ $secure == on ]] && probe_enclave=("$(deploy/security/enclave.sh "$out/keystore" recorder)")
   build/bench/pipeline_latency_probe $domain "$seconds" "${probe_enclave[@]}"
   echo "CPU use over the run (% of one core):"
   for p in "${pids[@]}"; do

@@ -56,10 +56,8 @@ if [[ $security -eq 1 ]]; then
   deploy/security/make-keystore.sh "$out/keystore" >/dev/null
 fi
 identity() {  # identity NAME: the --set naming NAME's enclave (nothing without security)
-  local host=wheelchair id=${1#mrslam-}
-  id=${id//-/_}
-  [[ $id == map_server || $id == recorder ]] && host=basestation
-  [[ $security -eq 1 ]] && echo "--set=dds.security.enclave=\"$out/keystore/enclaves/$host/$id\""
+  [[ $security -eq 1 ]] &&
+    echo "--set=dds.security.enclave=\"$(deploy/security/enclave.sh "$out/keystore" "$1")\""
   return 0
 }
 

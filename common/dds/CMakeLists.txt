@@ -6,6 +6,7 @@ mrslam_add_library(dds
     dds_error.h dds_error.cc
     entity.h
     idl_traits.h
+    matched_writers.h matched_writers.cc
     participant.h participant.cc
     qos_profiles.h qos_profiles.cc
     reactor.h reactor.cc

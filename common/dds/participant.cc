@@ -1,5 +1,7 @@
 #include "common/dds/participant.h"
 
+#include <dds/security/dds_security_api_defs.h>
+
 #include "common/dds/dds_error.h"
 
 namespace mrslam::dds {
@@ -18,7 +20,7 @@ Participant::Participant(dds_domainid_t domain_id, const std::string& config,
     if (domain > 0) domain_ = Entity(domain);
   }
   const dds_entity_t participant = dds_create_participant(domain_id, qos, nullptr);
-  if (participant < 0 && qos != nullptr && dds_qget_prop(qos, "dds.sec.auth.library.path", nullptr)) {
+  if (participant < 0 && qos != nullptr && dds_qget_prop(qos, DDS_SEC_PROP_AUTH_LIBRARY_PATH, nullptr)) {
     // Cyclone says why only in its own trace; the files were checked before.
     throw DdsError("creating a secure participant on domain " + std::to_string(domain_id) +
                        " (Cyclone refused the identity, its permissions or the governance: "

@@ -160,4 +160,17 @@ QosPtr SecureParticipantQos(const SecurityEnclave& enclave, const std::string& p
   return qos;
 }
 
+Status LoadSecureParticipantQos(const std::string& folder, const std::string& plugin_dir,
+                                std::chrono::system_clock::time_point now, QosPtr* qos) {
+  SecurityEnclave enclave;
+  if (Status s = LoadSecurityEnclave(folder, now, &enclave); !s.ok()) return s;
+  const std::string plugins = plugin_dir.empty() ? DefaultSecurityPluginDir() : plugin_dir;
+  if (plugins.empty()) {
+    return Status::Error(
+        "DDS Security: the build found no Cyclone security plugins; set dds.security.plugin_dir");
+  }
+  *qos = SecureParticipantQos(enclave, plugins);
+  return Status::Ok();
+}
+
 }  // namespace mrslam::dds

@@ -44,6 +44,12 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 // `plugin_dir` (libdds_security_auth.so, _ac, _crypto).
 QosPtr SecureParticipantQos(const SecurityEnclave& enclave, const std::string& plugin_dir);
 
+// Both: the enclave under `folder` checked at `now`, then its participant QoS with the
+// plugins in `plugin_dir` (empty: DefaultSecurityPluginDir()). What a service, a test or a
+// tool that joins with an identity calls.
+Status LoadSecureParticipantQos(const std::string& folder, const std::string& plugin_dir,
+                                std::chrono::system_clock::time_point now, QosPtr* qos);
+
 }  // namespace mrslam::dds
 
 #endif  // MRSLAM_COMMON_DDS_SECURITY_H_

@@ -5,4 +5,4 @@ mrslam_add_library(health
     latency_tracker.h latency_tracker.cc
     plausibility.h plausibility.cc
     data_clock_guard.h data_clock_guard.cc
-  DEPS mrslam::time mrslam::check mrslam::sensor mrslam::geometry mrslam::status)
+  DEPS mrslam::time mrslam::check mrslam::sensor mrslam::status)

@@ -25,7 +25,8 @@ class DataClockGuard {
   DataClockGuard(Duration max_lead, int rebase_after)
       : max_lead_(max_lead), rebase_after_(rebase_after) {}
 
-  // Whether the clock may move data time to `tick`. A refused tick far ahead is a jump.
+  // Whether the clock may move data time to `tick`. Every refused tick is a jump (counted,
+  // its lead in last_jump_lead).
   bool AcceptTick(Time tick);
   // Whether `tick` is within the lead of the newest sensor sample, `newer` (a sample not
   // yet taken) included. Counts nothing.

@@ -1,11 +1,9 @@
 #include "common/health/plausibility.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include "common/geometry/angle.h"
 
 namespace mrslam {
 namespace {
@@ -21,8 +19,7 @@ bool Beyond(double value, double limit) { return !(std::abs(value) <= limit); }
 
 }  // namespace
 
-Status CheckOdometry(const OdometrySample& sample, const OdometrySample* previous,
-                     const PlausibilityLimits& limits) {
+Status CheckOdometry(const OdometrySample& sample, const PlausibilityLimits& limits) {
   if (sample.velocity) {
     if (Beyond(sample.velocity->x(), limits.max_speed_mps)) {
       return Status::Error(Format("speed", sample.velocity->x(), "m/s", limits.max_speed_mps));
@@ -40,9 +37,6 @@ Status CheckOdometry(const OdometrySample& sample, const OdometrySample* previou
       }
     }
   }
-  // The integrated pose is not checked: real odometry jumps (intel.clf has a step of
-  // 6 m/s between two poses), and the filter's motion model copes with one.
-  (void)previous;
   return Status::Ok();
 }
 

@@ -17,10 +17,10 @@ struct PlausibilityLimits {
   double max_line_range_m = 100.0;   // a line's rho and its end points from the laser
 };
 
-// `previous`: the last odometry sample taken from this input (nullptr: none yet); kept for
-// checks across samples, none of which holds on real logs yet (see the .cc).
-Status CheckOdometry(const OdometrySample& sample, const OdometrySample* previous,
-                     const PlausibilityLimits& limits);
+// The sample alone: the integrated pose is not checked against the previous one, as real
+// odometry jumps (intel.clf has a step of 6 m/s between two poses) and the filter's motion
+// model copes with one.
+Status CheckOdometry(const OdometrySample& sample, const PlausibilityLimits& limits);
 Status CheckYawRate(const YawRateSample& sample, const PlausibilityLimits& limits);
 Status CheckLines(const LineScan& scan, const PlausibilityLimits& limits);
 

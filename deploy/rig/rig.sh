@@ -86,11 +86,9 @@ run() {
   # logs/NAME.2.log, ...
   start() {
     local name=$1; shift
-    local ns=$WC cfg=$wc_cfg host=wheelchair
-    case $name in mrslam-map-server|mrslam-recorder) host=basestation ;; esac
-    local identity=${name#mrslam-}
-    local enclave="$out/keystore/enclaves/$host/${identity//-/_}"
-    [[ $security -eq 1 ]] && set -- --set "dds.security.enclave=\"$enclave\"" "$@"
+    local ns=$WC cfg=$wc_cfg
+    [[ $security -eq 1 ]] &&
+      set -- --set "dds.security.enclave=\"$(deploy/security/enclave.sh "$out/keystore" "$name")\"" "$@"
     case $name in
       mrslam-map-server) ns=$BS cfg=$bs_cfg; set -- --config deploy/config/map_server.pbtxt \
           --map "$out/map.lmap" --svg "$out/map.svg" "$@" ;;

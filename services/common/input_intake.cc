@@ -1,7 +1,6 @@
 #include "services/common/input_intake.h"
 
 #include <algorithm>
-#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -29,29 +28,23 @@ void InputIntake::WatchHealth(dds_entity_t reader, const std::string& topic,
 
 bool InputIntake::FromChosenWriter(const std::string& topic, dds_entity_t reader,
                                    const dds_sample_info_t& info) {
-  std::map<dds_instance_handle_t, Guid>& writers = writers_[topic];
+  std::map<dds_instance_handle_t, dds::WriterGuid>& writers = writers_[topic];
   if (writers.count(info.publication_handle) == 0) {
-    dds_builtintopic_endpoint_t* e =
-        dds_get_matched_publication_data(reader, info.publication_handle);
-    if (e == nullptr) return writers.empty();  // a writer already gone: not a candidate
-    Guid guid{};
-    std::memcpy(guid.data(), e->key.v, guid.size());
-    dds_builtintopic_free_endpoint(e);
-    writers[info.publication_handle] = guid;
+    const std::optional<dds::WriterGuid> guid =
+        dds::MatchedWriterGuid(reader, info.publication_handle);
+    if (!guid) return writers.empty();  // a writer already gone: not a candidate
+    writers[info.publication_handle] = *guid;
   }
   if (writers.size() < 2) return true;
   // A writer gone (a restarted acquisition's old one) is no longer a candidate.
-  std::vector<dds_instance_handle_t> matched(64);
-  const dds_return_t n = dds_get_matched_publications(reader, matched.data(), matched.size());
-  matched.resize(n > 0 ? static_cast<size_t>(n) : 0);
+  const std::vector<dds_instance_handle_t> matched = dds::MatchedWriters(reader);
   for (auto w = writers.begin(); w != writers.end();) {
     const bool alive = std::find(matched.begin(), matched.end(), w->first) != matched.end();
     w = alive ? std::next(w) : writers.erase(w);
   }
   if (writers.size() < 2) return true;
-  const auto chosen = std::min_element(writers.begin(), writers.end(), [](const auto& a, const auto& b) {
-    return a.second < b.second;
-  });
+  const auto chosen = std::min_element(
+      writers.begin(), writers.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   if (chosen->first == info.publication_handle) return true;
   Dropped(topic, Status::Error("from a second writer of this robot's input (" +
                                std::to_string(writers.size()) +

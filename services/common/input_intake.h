@@ -9,13 +9,13 @@
 // and a sample its consumer refused (counted late and logged). What a service then does
 // with a good sample (the estimator's stamp checks, its fusion) stays the service's own.
 
-#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
 
 #include "common/dds/conversions.h"
+#include "common/dds/matched_writers.h"
 #include "common/dds/reactor.h"
 #include "common/health/input_monitor.h"
 #include "common/logging/logging.h"
@@ -69,9 +69,8 @@ class InputIntake {
   InputMonitor* monitor_;
   IncompatibleQosWatch* qos_;
   RateLimitedLog* warnings_;
-  using Guid = std::array<unsigned char, 16>;
   // Per topic: the writers that have sent this robot's samples, by handle.
-  std::map<std::string, std::map<dds_instance_handle_t, Guid>> writers_;
+  std::map<std::string, std::map<dds_instance_handle_t, dds::WriterGuid>> writers_;
 };
 
 }  // namespace mrslam

@@ -65,20 +65,8 @@ Status ParticipantQosFromOptions(const DdsOptions& options, dds::QosPtr* qos) {
   qos->reset();
   const DdsSecurityOptions& security = options.security();
   if (security.enclave().empty()) return Status::Ok();
-  dds::SecurityEnclave enclave;
-  if (Status s = dds::LoadSecurityEnclave(security.enclave(), std::chrono::system_clock::now(),
-                                          &enclave);
-      !s.ok()) {
-    return s;
-  }
-  const std::string plugin_dir =
-      security.plugin_dir().empty() ? dds::DefaultSecurityPluginDir() : security.plugin_dir();
-  if (plugin_dir.empty()) {
-    return Status::Error(
-        "DDS Security: the build found no Cyclone security plugins; set dds.security.plugin_dir");
-  }
-  *qos = dds::SecureParticipantQos(enclave, plugin_dir);
-  return Status::Ok();
+  return dds::LoadSecureParticipantQos(security.enclave(), security.plugin_dir(),
+                                       std::chrono::system_clock::now(), qos);
 }
 
 }  // namespace mrslam

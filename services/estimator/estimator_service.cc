@@ -222,7 +222,6 @@ void EstimatorService::OnFarPast(const char* topic, Time stamp) {
   last_clock_jump_ = std::chrono::steady_clock::now();
   data_time_.reset();
   clock_in_batch_.reset();
-  last_odometry_.reset();
   if (!mcl_) {
     StartEstimator(nullptr);
   } else if (known_map_) {
@@ -232,16 +231,12 @@ void EstimatorService::OnFarPast(const char* topic, Time stamp) {
 
 void EstimatorService::Advance(Time now) {
   if (data_time_ && now <= *data_time_) return;
-  if (!clock_guard_.AcceptTick(now)) {
-    if (const std::optional<Duration> lead = clock_guard_.last_jump_lead();
-        lead && clock_guard_.clock_jumps() > clock_jumps_reported_) {
-      clock_jumps_reported_ = clock_guard_.clock_jumps();
-      last_clock_jump_ = std::chrono::steady_clock::now();
-      monitor_.OnDropped(kClock);
-      warnings_.Warn("clock jump", std::string(kClock) + ": a tick " +
-                                       std::to_string(lead->seconds()) +
-                                       " s ahead of the sensors: not applied (clock jump)");
-    }
+  if (!clock_guard_.AcceptTick(now)) {  // a jump: AcceptTick measured its lead
+    last_clock_jump_ = std::chrono::steady_clock::now();
+    monitor_.OnDropped(kClock);
+    warnings_.Warn("clock jump", std::string(kClock) + ": a tick " +
+                                     std::to_string(clock_guard_.last_jump_lead()->seconds()) +
+                                     " s ahead of the sensors: not applied (clock jump)");
     return;
   }
   data_time_ = now;
@@ -268,13 +263,9 @@ void EstimatorService::FuseOdometry(const OdometrySample& sample) {
     MaybeResume(nullptr);
     return;
   }
-  if (!Plausible(kOdometry, CheckOdometry(sample, last_odometry_ ? &*last_odometry_ : nullptr,
-                                          plausible_))) {
-    return;
-  }
+  if (!Plausible(kOdometry, CheckOdometry(sample, plausible_))) return;
   if (!AcceptStamp(kOdometry, sample.stamp)) return;
   clock_guard_.OnSensorSample(sample.stamp);
-  last_odometry_ = sample;
   monitor_.OnSample(kOdometry, sample.stamp);
   if (!options_.checkpoint_file().empty()) resume_.AddOdometry(sample);
   status = Timed([&] { return estimator_->AddOdometry(sample); });

@@ -135,8 +135,6 @@ class EstimatorService {
                               options_.rebase_after_samples()};
   std::chrono::steady_clock::time_point last_clock_jump_{};
   uint64_t implausible_ = 0;
-  uint64_t clock_jumps_reported_ = 0;
-  std::optional<OdometrySample> last_odometry_;  // the last taken, for the speed between poses
   std::optional<LineMap> known_map_;  // MCL's map, kept to start again on a jump back
   std::optional<Time> data_time_;
   std::optional<PoseEstimate> last_pose_;

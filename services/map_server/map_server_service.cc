@@ -1,7 +1,5 @@
 #include "services/map_server/map_server_service.h"
 
-#include <algorithm>
-#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -10,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/dds/conversions.h"
+#include "common/dds/matched_writers.h"
 #include "common/io/map_file.h"
 #include "common/plot/svg_plot.h"
 
@@ -73,12 +72,8 @@ void MapServerService::Refuse(const std::string& why) {
 }
 
 bool MapServerService::FromMapOwner(dds_instance_handle_t writer) {
-  if (owner_ && *owner_ != writer) {
-    std::vector<dds_instance_handle_t> matched(64);
-    const dds_return_t n =
-        dds_get_matched_publications(map_update_reader_.handle(), matched.data(), matched.size());
-    matched.resize(n > 0 ? static_cast<size_t>(n) : 0);
-    if (std::find(matched.begin(), matched.end(), *owner_) != matched.end()) return false;
+  if (owner_ && *owner_ != writer && dds::IsMatchedWriter(map_update_reader_.handle(), *owner_)) {
+    return false;
   }
   owner_ = writer;  // the first, or the one after the owner is gone (a restarted estimator)
   return true;

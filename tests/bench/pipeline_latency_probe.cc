@@ -28,13 +28,12 @@ int main(int argc, char** argv) {
   const double seconds = std::atof(argv[2]);
   dds::QosPtr secure;
   if (argc > 3) {
-    dds::SecurityEnclave enclave;
-    const Status loaded = dds::LoadSecurityEnclave(argv[3], std::chrono::system_clock::now(), &enclave);
+    const Status loaded =
+        dds::LoadSecureParticipantQos(argv[3], "", std::chrono::system_clock::now(), &secure);
     if (!loaded.ok()) {
       std::fprintf(stderr, "%s\n", loaded.message().c_str());
       return 1;
     }
-    secure = dds::SecureParticipantQos(enclave, dds::DefaultSecurityPluginDir());
   }
   // CYCLONEDDS_URI picks the interfaces.
   dds::Participant participant(domain, "", secure.get());

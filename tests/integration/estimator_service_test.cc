@@ -26,6 +26,73 @@ EstimatorServiceOptions ShippedOptions(int domain) {
   return options;
 }
 
+// The peer of an estimator under test: what the acquisition and the line extractor would
+// publish, written when the test says.
+class SensorPeer {
+ public:
+  SensorPeer(int domain, EstimatorService* service)
+      : participant_(domain, testing::LoopbackConfig()),
+        odometry_topic_(participant_, dds::topics::kOdometry),
+        clock_topic_(participant_, dds::topics::kClock),
+        lines_topic_(participant_, dds::topics::kLines),
+        odometry_(participant_, odometry_topic_),
+        clock_(participant_, clock_topic_),
+        lines_(participant_, lines_topic_),
+        service_(service) {}
+
+  // Spins the service until it reads every writer of the peer, and a little longer, so
+  // that the service has matched them too.
+  bool Matched() {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    while ((odometry_.MatchedReaders() == 0 || clock_.MatchedReaders() == 0 ||
+            lines_.MatchedReaders() == 0) &&
+           std::chrono::steady_clock::now() < until) {
+      service_->SpinOnce(Duration::Milliseconds(20));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    return lines_.MatchedReaders() > 0 && odometry_.MatchedReaders() > 0 &&
+           clock_.MatchedReaders() > 0;
+  }
+  bool Tick(Time t, uint64_t seq) {
+    ClockTick tick;
+    tick.stamp = t;
+    tick.seq = seq;
+    mrslam_Clock m;
+    dds::ToIdl(tick, "wheelchair", &m);
+    return clock_.Write(m).ok();
+  }
+  bool Drive(Time t, uint64_t seq, double v, double w) {
+    OdometrySample o;
+    o.stamp = t;
+    o.seq = seq;
+    o.velocity = Eigen::Vector2d(v, w);
+    mrslam_WheelOdometry m;
+    dds::ToIdl(o, "wheelchair", &m);
+    return odometry_.Write(m).ok();
+  }
+  bool See(const LineScan& scan) {
+    std::vector<mrslam_LineSegment> storage;
+    mrslam_LineScan m;
+    dds::ToIdl(scan, "wheelchair", &storage, &m);
+    return lines_.Write(m).ok();
+  }
+  // Lets what was written arrive, then lets the service take it.
+  void Spin() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (int i = 0; i < 3; ++i) service_->SpinOnce(Duration::Milliseconds(10));
+  }
+
+ private:
+  dds::Participant participant_;
+  dds::Topic<mrslam_WheelOdometry> odometry_topic_;
+  dds::Topic<mrslam_Clock> clock_topic_;
+  dds::Topic<mrslam_LineScan> lines_topic_;
+  dds::Writer<mrslam_WheelOdometry> odometry_;
+  dds::Writer<mrslam_Clock> clock_;
+  dds::Writer<mrslam_LineScan> lines_;
+  EstimatorService* service_;
+};
+
 // A starved estimator (descheduled while a replay ran on) wakes to a backlog of reliable
 // samples and, the clock being best effort and keep last 1, to the newest clock tick only.
 // Every sample is taken: none is "from the future" of a clock that only lagged.
@@ -34,28 +101,11 @@ TEST(EstimatorServiceTest, AWakeWithABacklogOfSamplesAndTheNewestClockTickLosesN
   const EstimatorServiceOptions options = ShippedOptions(kDomain);
   dds::Participant participant(kDomain, testing::LoopbackConfig());
   EstimatorService service(options, participant);
-
-  dds::Participant peer(kDomain, testing::LoopbackConfig());
-  dds::Topic<mrslam_WheelOdometry> odometry_topic(peer, dds::topics::kOdometry);
-  dds::Topic<mrslam_Clock> clock_topic(peer, dds::topics::kClock);
-  dds::Writer<mrslam_WheelOdometry> odometry(peer, odometry_topic);
-  dds::Writer<mrslam_Clock> clock(peer, clock_topic);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-  while ((odometry.MatchedReaders() == 0 || clock.MatchedReaders() == 0) &&
-         std::chrono::steady_clock::now() < until) {
-    service.SpinOnce(Duration::Milliseconds(20));
-  }
-  ASSERT_GT(odometry.MatchedReaders(), 0u);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the service matched too
+  SensorPeer peer(kDomain, &service);
+  ASSERT_TRUE(peer.Matched());
   // The data time the service has reached before it starves.
   const Time t0 = Time::FromSeconds(100.0);
-  {
-    ClockTick tick;
-    tick.stamp = t0 - Duration::Milliseconds(10);
-    mrslam_Clock c;
-    dds::ToIdl(tick, "wheelchair", &c);
-    ASSERT_TRUE(clock.Write(c).ok());
-  }
+  ASSERT_TRUE(peer.Tick(t0 - Duration::Milliseconds(10), 0));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   service.SpinOnce(Duration::Milliseconds(50));
   ASSERT_EQ(service.inputs().input("mrslam/clock").received, 1u);
@@ -64,19 +114,8 @@ TEST(EstimatorServiceTest, AWakeWithABacklogOfSamplesAndTheNewestClockTickLosesN
   // before each sample (as the acquisition publishes them).
   for (int k = 0; k <= 80; ++k) {
     const Time t = t0 + Duration::Milliseconds(100 * k);
-    ClockTick tick;
-    tick.stamp = t;
-    tick.seq = k + 1;
-    mrslam_Clock c;
-    dds::ToIdl(tick, "wheelchair", &c);
-    ASSERT_TRUE(clock.Write(c).ok());
-    OdometrySample o;
-    o.stamp = t;
-    o.seq = k;
-    o.velocity = Eigen::Vector2d(0.3, 0.0);
-    mrslam_WheelOdometry m;
-    dds::ToIdl(o, "wheelchair", &m);
-    ASSERT_TRUE(odometry.Write(m).ok());
+    ASSERT_TRUE(peer.Tick(t, k + 1));
+    ASSERT_TRUE(peer.Drive(t, k, 0.3, 0.0));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // all delivered, not taken
   for (int i = 0; i < 5; ++i) service.SpinOnce(Duration::Milliseconds(20));
@@ -95,56 +134,23 @@ TEST(EstimatorServiceTest, AForgedClockAndImplausibleInputsAreRefusedAndRealData
   const EstimatorServiceOptions options = ShippedOptions(kDomain);
   dds::Participant participant(kDomain, testing::LoopbackConfig());
   EstimatorService service(options, participant);
-
-  dds::Participant peer(kDomain, testing::LoopbackConfig());
-  dds::Topic<mrslam_WheelOdometry> odometry_topic(peer, dds::topics::kOdometry);
-  dds::Topic<mrslam_Clock> clock_topic(peer, dds::topics::kClock);
-  dds::Topic<mrslam_LineScan> lines_topic(peer, dds::topics::kLines);
-  dds::Writer<mrslam_WheelOdometry> odometry(peer, odometry_topic);
-  dds::Writer<mrslam_Clock> clock(peer, clock_topic);
-  dds::Writer<mrslam_LineScan> lines(peer, lines_topic);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-  while ((odometry.MatchedReaders() == 0 || clock.MatchedReaders() == 0 ||
-          lines.MatchedReaders() == 0) &&
-         std::chrono::steady_clock::now() < until) {
-    service.SpinOnce(Duration::Milliseconds(20));
-  }
-  ASSERT_GT(lines.MatchedReaders(), 0u);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  SensorPeer peer(kDomain, &service);
+  ASSERT_TRUE(peer.Matched());
 
   uint64_t odometry_seq = 0, clock_seq = 0;
-  auto tick = [&](Time t) {
-    ClockTick c;
-    c.stamp = t;
-    c.seq = clock_seq++;
-    mrslam_Clock m;
-    dds::ToIdl(c, "wheelchair", &m);
-    ASSERT_TRUE(clock.Write(m).ok());
-  };
-  auto drive = [&](Time t, double v, double w) {
-    OdometrySample o;
-    o.stamp = t;
-    o.seq = odometry_seq++;
-    o.velocity = Eigen::Vector2d(v, w);
-    mrslam_WheelOdometry m;
-    dds::ToIdl(o, "wheelchair", &m);
-    ASSERT_TRUE(odometry.Write(m).ok());
-  };
-  auto spin = [&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    for (int i = 0; i < 3; ++i) service.SpinOnce(Duration::Milliseconds(10));
-  };
   const Time t0 = Time::FromSeconds(100.0);
   int real = 0;
   for (int k = 0; k < 20; ++k, ++real) {
-    tick(t0 + Duration::Milliseconds(100 * k));
-    drive(t0 + Duration::Milliseconds(100 * k), 0.3, 0.0);
-    if (k % 5 == 4) spin();
+    ASSERT_TRUE(peer.Tick(t0 + Duration::Milliseconds(100 * k), clock_seq++));
+    ASSERT_TRUE(peer.Drive(t0 + Duration::Milliseconds(100 * k), odometry_seq++, 0.3, 0.0));
+    if (k % 5 == 4) peer.Spin();
   }
   // The forgeries: a clock an hour ahead, then impossible motion and far walls.
-  tick(t0 + Duration::Seconds(3600.0));
-  spin();
-  for (int k = 0; k < 5; ++k) drive(t0 + Duration::Milliseconds(2000 + 10 * k), 50.0, 20.0);
+  ASSERT_TRUE(peer.Tick(t0 + Duration::Seconds(3600.0), clock_seq++));
+  peer.Spin();
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_TRUE(peer.Drive(t0 + Duration::Milliseconds(2000 + 10 * k), odometry_seq++, 50.0, 20.0));
+  }
   LineScan far;
   far.stamp = t0 + Duration::Milliseconds(2050);
   LineFeature wall;
@@ -153,18 +159,15 @@ TEST(EstimatorServiceTest, AForgedClockAndImplausibleInputsAreRefusedAndRealData
   wall.last_point = Eigen::Vector2d(10000.0, 1.0);
   wall.n_points = 20;
   far.lines = {wall};
-  mrslam_LineScan far_msg;
-  std::vector<mrslam_LineSegment> storage;
-  dds::ToIdl(far, "wheelchair", &storage, &far_msg);
-  ASSERT_TRUE(lines.Write(far_msg).ok());
-  spin();
+  ASSERT_TRUE(peer.See(far));
+  peer.Spin();
   // The real data goes on after the forgeries.
   for (int k = 21; k < 40; ++k, ++real) {
-    tick(t0 + Duration::Milliseconds(100 * k));
-    drive(t0 + Duration::Milliseconds(100 * k), 0.3, 0.0);
-    if (k % 5 == 4) spin();
+    ASSERT_TRUE(peer.Tick(t0 + Duration::Milliseconds(100 * k), clock_seq++));
+    ASSERT_TRUE(peer.Drive(t0 + Duration::Milliseconds(100 * k), odometry_seq++, 0.3, 0.0));
+    if (k % 5 == 4) peer.Spin();
   }
-  spin();
+  peer.Spin();
 
   const InputHealth& taken = service.inputs().input("mrslam/odometry");
   EXPECT_EQ(taken.received, static_cast<uint64_t>(real)) << "a real sample was refused";
@@ -179,50 +182,25 @@ TEST(EstimatorServiceTest, AForgedClockAndImplausibleInputsAreRefusedAndRealData
 // A replay started over (or a sensor clock reset): after a run of samples from the far
 // past, the estimator starts again at their time instead of refusing them for good.
 TEST(EstimatorServiceTest, SensorsWhoseTimeJumpsBackAreFollowedAfterARun) {
-  constexpr int kDomain = testing::kForgedInputsDomain + 1;
+  constexpr int kDomain = testing::kJumpBackDomain;
   const EstimatorServiceOptions options = ShippedOptions(kDomain);
   dds::Participant participant(kDomain, testing::LoopbackConfig());
   EstimatorService service(options, participant);
-  dds::Participant peer(kDomain, testing::LoopbackConfig());
-  dds::Topic<mrslam_WheelOdometry> odometry_topic(peer, dds::topics::kOdometry);
-  dds::Topic<mrslam_Clock> clock_topic(peer, dds::topics::kClock);
-  dds::Writer<mrslam_WheelOdometry> odometry(peer, odometry_topic);
-  dds::Writer<mrslam_Clock> clock(peer, clock_topic);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-  while ((odometry.MatchedReaders() == 0 || clock.MatchedReaders() == 0) &&
-         std::chrono::steady_clock::now() < until) {
-    service.SpinOnce(Duration::Milliseconds(20));
-  }
-  ASSERT_GT(clock.MatchedReaders(), 0u);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  SensorPeer peer(kDomain, &service);
+  ASSERT_TRUE(peer.Matched());
   uint64_t seq = 0;
   auto sample = [&](double t) {
-    ClockTick c;
-    c.stamp = Time::FromSeconds(t);
-    c.seq = seq;
-    mrslam_Clock cm;
-    dds::ToIdl(c, "wheelchair", &cm);
-    ASSERT_TRUE(clock.Write(cm).ok());
-    OdometrySample o;
-    o.stamp = Time::FromSeconds(t);
-    o.seq = seq++;
-    o.velocity = Eigen::Vector2d(0.3, 0.0);
-    mrslam_WheelOdometry m;
-    dds::ToIdl(o, "wheelchair", &m);
-    ASSERT_TRUE(odometry.Write(m).ok());
-  };
-  auto spin = [&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    for (int i = 0; i < 3; ++i) service.SpinOnce(Duration::Milliseconds(10));
+    ASSERT_TRUE(peer.Tick(Time::FromSeconds(t), seq));
+    ASSERT_TRUE(peer.Drive(Time::FromSeconds(t), seq++, 0.3, 0.0));
   };
   for (int k = 0; k < 10; ++k) sample(500.0 + 0.1 * k);
-  spin();
+  peer.Spin();
   const int run = options.rebase_after_samples();
   for (int k = 0; k < run + 10; ++k) {
     sample(1.0 + 0.1 * k);
-    if (k % 5 == 4) spin();
+    if (k % 5 == 4) peer.Spin();
   }
-  spin();
+  peer.Spin();
   EXPECT_EQ(service.clock_guard().rebases(), 1u);
   const InputHealth& taken = service.inputs().input("mrslam/odometry");
   EXPECT_EQ(taken.dropped_samples, static_cast<uint32_t>(run)) << "only the run was refused";

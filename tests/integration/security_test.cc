@@ -44,16 +44,12 @@ class SecurityTest : public ::testing::Test {
     return keystore_ + "/enclaves/" + host + "/" + identity;
   }
 
-  // A participant on `domain` with `enclave`'s identity (empty: no credentials at all).
+  // A participant on `domain` with `enclave`'s identity.
   std::unique_ptr<dds::Participant> Join(int domain, const std::string& enclave) {
-    if (enclave.empty()) {
-      return std::make_unique<dds::Participant>(domain, testing::LoopbackConfig());
-    }
-    dds::SecurityEnclave files;
+    dds::QosPtr qos;
     const Status loaded =
-        dds::LoadSecurityEnclave(enclave, std::chrono::system_clock::now(), &files);
+        dds::LoadSecureParticipantQos(enclave, "", std::chrono::system_clock::now(), &qos);
     EXPECT_TRUE(loaded.ok()) << loaded.message();
-    const dds::QosPtr qos = dds::SecureParticipantQos(files, dds::DefaultSecurityPluginDir());
     return std::make_unique<dds::Participant>(domain, testing::LoopbackConfig(), qos.get());
   }
 

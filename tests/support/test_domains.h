@@ -41,9 +41,9 @@ enum TestDomain : int {
   kSecurityObserverDomain = 149,
   kSecurityStrangerDomain = 150,
   kSecurityImpostorDomain = 151,
-  kForgedInputsDomain = 152,  // and 153
+  kForgedInputsDomain = 152,
+  kJumpBackDomain = 153,
   kMapOwnerDomain = 154,
-  kChosenWriterDomain = 155,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),

@@ -17,33 +17,30 @@ OdometrySample Odometry(double t, double x, double theta) {
 
 TEST(PlausibilityTest, WheelchairMotionPasses) {
   const PlausibilityLimits limits;
-  OdometrySample a = Odometry(10.0, 0.0, 0.0), b = Odometry(10.1, 0.12, 0.1);
+  OdometrySample b = Odometry(10.1, 0.12, 0.1);
   b.velocity = Eigen::Vector2d(1.2, 1.0);
   b.wheel_speeds = Eigen::Vector2d(1.1, 1.3);
-  EXPECT_TRUE(CheckOdometry(b, &a, limits).ok());
-  EXPECT_TRUE(CheckOdometry(b, nullptr, limits).ok());
+  EXPECT_TRUE(CheckOdometry(b, limits).ok());
 }
 
 TEST(PlausibilityTest, ForgedSpeedsAreNamed) {
   const PlausibilityLimits limits;
   OdometrySample s = Odometry(1.0, 0.0, 0.0);
   s.velocity = Eigen::Vector2d(50.0, 0.0);
-  EXPECT_EQ(CheckOdometry(s, nullptr, limits).message(), "implausible speed 50 m/s (limit 5)");
+  EXPECT_EQ(CheckOdometry(s, limits).message(), "implausible speed 50 m/s (limit 5)");
   s.velocity = Eigen::Vector2d(0.5, 20.0);
-  EXPECT_EQ(CheckOdometry(s, nullptr, limits).message(),
+  EXPECT_EQ(CheckOdometry(s, limits).message(),
             "implausible yaw rate 20 rad/s (limit 10)");
   s.velocity = Eigen::Vector2d(std::nan(""), 0.0);
-  EXPECT_FALSE(CheckOdometry(s, nullptr, limits).ok());
+  EXPECT_FALSE(CheckOdometry(s, limits).ok());
   s.velocity.reset();
   s.wheel_speeds = Eigen::Vector2d(0.5, -7.0);
-  EXPECT_FALSE(CheckOdometry(s, nullptr, limits).ok());
+  EXPECT_FALSE(CheckOdometry(s, limits).ok());
 }
 
 // Real odometry jumps (intel.clf: 6 m/s between two integrated poses): not refused.
 TEST(PlausibilityTest, AJumpOfTheIntegratedPoseIsNotRefused) {
-  const PlausibilityLimits limits;
-  const OdometrySample a = Odometry(10.0, 0.0, 0.0);
-  EXPECT_TRUE(CheckOdometry(Odometry(10.1, 0.6, 0.0), &a, limits).ok());
+  EXPECT_TRUE(CheckOdometry(Odometry(10.1, 600.0, 3.0), PlausibilityLimits()).ok());
 }
 
 TEST(PlausibilityTest, GyroAndLinesOutsideTheBuildingAreNamed) {
