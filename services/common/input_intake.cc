@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <utility>
-#include <vector>
 
 namespace mrslam {
 
@@ -26,29 +25,32 @@ void InputIntake::WatchHealth(dds_entity_t reader, const std::string& topic,
   qos_->WatchReader(reader, topic);
 }
 
-bool InputIntake::FromChosenWriter(const std::string& topic, dds_entity_t reader,
-                                   const dds_sample_info_t& info) {
-  std::map<dds_instance_handle_t, dds::WriterGuid>& writers = writers_[topic];
-  if (writers.count(info.publication_handle) == 0) {
+bool InputIntake::FromChosenWriter(const std::string& topic, Duration silent_after,
+                                   dds_entity_t reader, const dds_sample_info_t& info) {
+  const auto now = std::chrono::steady_clock::now();
+  std::map<dds_instance_handle_t, Writer>& writers = writers_[topic];
+  auto it = writers.find(info.publication_handle);
+  if (it == writers.end()) {
     const std::optional<dds::WriterGuid> guid =
         dds::MatchedWriterGuid(reader, info.publication_handle);
     if (!guid) return writers.empty();  // a writer already gone: not a candidate
-    writers[info.publication_handle] = *guid;
+    it = writers.emplace(info.publication_handle, Writer{*guid, now}).first;
   }
+  it->second.last_sample = now;
   if (writers.size() < 2) return true;
-  // A writer gone (a restarted acquisition's old one) is no longer a candidate.
-  const std::vector<dds_instance_handle_t> matched = dds::MatchedWriters(reader);
+  // The candidates: the writers still sending.
+  const auto silence = std::chrono::nanoseconds(silent_after.ns());
   for (auto w = writers.begin(); w != writers.end();) {
-    const bool alive = std::find(matched.begin(), matched.end(), w->first) != matched.end();
-    w = alive ? std::next(w) : writers.erase(w);
+    w = now - w->second.last_sample <= silence ? std::next(w) : writers.erase(w);
   }
   if (writers.size() < 2) return true;
-  const auto chosen = std::min_element(
-      writers.begin(), writers.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto chosen = std::min_element(writers.begin(), writers.end(), [](const auto& a, const auto& b) {
+    return a.second.guid < b.second.guid;
+  });
   if (chosen->first == info.publication_handle) return true;
   Dropped(topic, Status::Error("from a second writer of this robot's input (" +
                                std::to_string(writers.size()) +
-                               " writers: the one with the smallest GUID is taken)"));
+                               " writers sending: the one with the smallest GUID is taken)"));
   return false;
 }
 

@@ -9,6 +9,7 @@
 // and a sample its consumer refused (counted late and logged). What a service then does
 // with a good sample (the estimator's stamp checks, its fusion) stays the service's own.
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -47,11 +48,14 @@ class InputIntake {
   }
 
   // Whether to take a sample of `topic` from the writer `info` names. With one writer
-  // alive, always. With two or more sending this robot's input (a second odometry source,
-  // a stray replay), only the one whose GUID is smallest, as DDS's exclusive ownership
-  // breaks ties, so that which one is fused does not depend on who came first; the
-  // others' samples are counted dropped and logged. `reader` is the input's reader.
-  bool FromChosenWriter(const std::string& topic, dds_entity_t reader,
+  // sending, always. With two or more sending this robot's input (a second odometry
+  // source, a stray replay), only the one whose GUID is smallest, as DDS's exclusive
+  // ownership breaks ties, so that which one is fused does not depend on who came first;
+  // the others' samples are counted dropped and logged. A writer silent for longer than
+  // `silent_after` (the topic's deadline) is no longer a candidate: a killed acquisition's
+  // writer stays matched until its lease ends, seconds after its restarted successor
+  // began. `reader` is the input's reader.
+  bool FromChosenWriter(const std::string& topic, Duration silent_after, dds_entity_t reader,
                         const dds_sample_info_t& info);
 
   // Counts the samples that `seq` says were lost before it on `topic`, logging them.
@@ -69,8 +73,12 @@ class InputIntake {
   InputMonitor* monitor_;
   IncompatibleQosWatch* qos_;
   RateLimitedLog* warnings_;
+  struct Writer {
+    dds::WriterGuid guid;
+    std::chrono::steady_clock::time_point last_sample;
+  };
   // Per topic: the writers that have sent this robot's samples, by handle.
-  std::map<std::string, std::map<dds_instance_handle_t, dds::WriterGuid>> writers_;
+  std::map<std::string, std::map<dds_instance_handle_t, Writer>> writers_;
 };
 
 }  // namespace mrslam

@@ -71,16 +71,16 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
   // Of two writers of one input, one is taken (InputIntake::FromChosenWriter).
   reactor_.OnData(odometry_reader_, [this](const mrslam_WheelOdometry& m,
                                            const dds_sample_info_t& i) {
-    if (intake_.FromChosenWriter(kOdometry, odometry_reader_.handle(), i)) OnOdometry(m);
+    if (intake_.FromChosenWriter(kOdometry, *dds::topics::kOdometry.qos.deadline, odometry_reader_.handle(), i)) OnOdometry(m);
   });
   reactor_.OnData(gyro_reader_, [this](const mrslam_YawRate& m, const dds_sample_info_t& i) {
-    if (intake_.FromChosenWriter(kGyro, gyro_reader_.handle(), i)) OnGyro(m);
+    if (intake_.FromChosenWriter(kGyro, *dds::topics::kGyro.qos.deadline, gyro_reader_.handle(), i)) OnGyro(m);
   });
   reactor_.OnData(lines_reader_, [this](const mrslam_LineScan& m, const dds_sample_info_t& i) {
-    if (intake_.FromChosenWriter(kLines, lines_reader_.handle(), i)) OnLines(m);
+    if (intake_.FromChosenWriter(kLines, *dds::topics::kLines.qos.deadline, lines_reader_.handle(), i)) OnLines(m);
   });
   reactor_.OnData(scan_reader_, [this](const mrslam_LaserScan& m, const dds_sample_info_t& i) {
-    if (intake_.FromChosenWriter(kScan, scan_reader_.handle(), i)) OnScan(m);
+    if (intake_.FromChosenWriter(kScan, *dds::topics::kScan.qos.deadline, scan_reader_.handle(), i)) OnScan(m);
   });
   reactor_.OnData(clock_reader_,
                   [this](const mrslam_Clock& m, const dds_sample_info_t&) { OnClock(m); });

@@ -26,7 +26,8 @@ LineExtractorService::LineExtractorService(const LineExtractorServiceOptions& op
       extractor_(options.extraction()) {
   monitor_.AddInput(kScanTopic, /*required=*/true);
   reactor_.OnData(scan_reader_, [this](const mrslam_LaserScan& msg, const dds_sample_info_t& i) {
-    if (intake_.FromChosenWriter(kScanTopic, scan_reader_.handle(), i)) OnScan(msg);
+    if (intake_.FromChosenWriter(kScanTopic, *dds::topics::kScan.qos.deadline, scan_reader_.handle(),
+                                 i)) OnScan(msg);
   });
   intake_.WatchHealth(scan_reader_.handle(), kScanTopic, [this] { PublishHealth(false); });
   incompatible_qos_.WatchWriter(lines_writer_.handle(), lines_topic_.name());

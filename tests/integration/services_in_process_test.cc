@@ -157,6 +157,19 @@ TEST(ServicesInProcessTest, TwoWritersOfOneRobotsScansAreReportedUntilOneGoes) {
   EXPECT_EQ(scans.received, first_chosen ? 6u : 7u);
   EXPECT_EQ(scans.dropped_samples, first_chosen ? 6u : 5u);
   EXPECT_EQ(scans.last_stamp, Time::FromSeconds(first_chosen ? 205.0 : 105.0));
+
+  // The chosen one falls silent past the scan deadline (1 s) while still matched, as a
+  // killed acquisition's writer stays until its lease ends: the other is taken.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+  dds::Writer<mrslam_LaserScan>& other = first_chosen ? second : *first;
+  dds::ToIdl(RoomScan(6, 300.0), "wheelchair", &msg);
+  ASSERT_TRUE(other.Write(msg).ok());
+  const uint64_t received_before = scans.received;
+  ASSERT_TRUE(SpinUntil(spin, [&] {
+    const InputHealth& in = service.inputs().input("mrslam/scan");
+    return in.received + in.dropped_samples >= 13;
+  }));
+  EXPECT_EQ(service.inputs().input("mrslam/scan").received, received_before + 1);
   first.reset();  // deleted: its liveliness ends at once
   ASSERT_TRUE(SpinUntil(spin, [&] { return service.inputs().alive_writers("mrslam/scan") == 1; }));
   EXPECT_EQ(service.inputs().State(&why), ServiceState::kOk) << why;
