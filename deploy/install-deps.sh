@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian package mrslam needs to build, test and run. Idempotent: quiet
 # and fast (one dpkg query) when everything is present; installs only what is missing.
-# Usage: deploy/install-deps.sh [--print]   (--print lists the packages and exits)
+# Usage: deploy/install-deps.sh [--tests] [--print]
+#   --tests  also what only the tests need: Debian's chromium and Node.js with npm (the live
+#            view's browser test drives chromium with npm's puppeteer-core)
+#   --print  lists the packages and exits
 set -euo pipefail
 
 PACKAGES=(
@@ -11,6 +14,8 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   # maths, configuration and file formats, logging, command lines
   libeigen3-dev libprotobuf-dev protobuf-compiler libspdlog-dev libcli11-dev zlib1g-dev
+  # the live view (mrslam-web): HTTP server, JSON
+  libcpp-httplib-dev nlohmann-json3-dev
   # DDS Security: certificates' dates read by the services, the keystore made by openssl
   libssl-dev openssl
   # tests and benchmarks
@@ -19,7 +24,18 @@ PACKAGES=(
   iproute2 time
 )
 
-if [[ "${1:-}" == "--print" ]]; then
+print=0
+for arg in "$@"; do
+  case "$arg" in
+    --tests)
+      PACKAGES+=(chromium nodejs)
+      # Debian's nodejs comes without npm; other builds of it (NodeSource) bring their own.
+      command -v npm >/dev/null || PACKAGES+=(npm) ;;
+    --print) print=1 ;;
+    *) echo "install-deps: unknown argument $arg" >&2; exit 2 ;;
+  esac
+done
+if [[ $print -eq 1 ]]; then
   printf '%s\n' "${PACKAGES[@]}"
   exit 0
 fi

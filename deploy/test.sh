@@ -24,7 +24,7 @@ while [[ $# -gt 0 ]]; do
 done
 
 start=$(date +%s)
-deploy/install-deps.sh
+deploy/install-deps.sh --tests
 # The public logs: MRSLAM_DATASETS_DIR, else ../shared/datasets (tests/CMakeLists.txt).
 logs=${MRSLAM_DATASETS_DIR:-../shared/datasets}
 [[ -f "$logs/mit-csail.clf" ]] || echo "== no robot logs in $logs: the tests that need them" \

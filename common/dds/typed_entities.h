@@ -6,8 +6,10 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 
 #include "common/dds/dds_error.h"
@@ -80,19 +82,40 @@ class Writer {
 template <typename T>
 class Reader {
  public:
-  // With a non-empty `robot_id`, samples of other robots are skipped (and counted), so
-  // that one domain can carry several wheelchairs.
+  // With a non-empty `robot_id`, samples of other robots are filtered out by DDS before
+  // they reach this reader (and counted), so that one domain can carry several
+  // wheelchairs: another robot's samples never enter this reader's history, its
+  // instances miss no deadline here, and its writers' silence is not this robot's.
   Reader(const Participant& participant, const Topic<T>& topic, std::string robot_id = "",
          const QosProfile* qos_override = nullptr)
-      : topic_name_(topic.name()), robot_id_(std::move(robot_id)) {
+      : topic_name_(topic.name()) {
     Qos qos(qos_override ? *qos_override : topic.spec().qos);
+    dds_entity_t read_from = topic.handle();
+    if (!robot_id.empty()) {
+      // Cyclone filters per topic entity: a topic entity of the reader's own, on the same
+      // DDS topic, carries the filter.
+      filter_ = std::make_unique<RobotFilter>();
+      filter_->robot_id = std::move(robot_id);
+      Qos topic_qos(topic.spec().qos);
+      filtered_topic_ = Entity(CheckDds(
+          dds_create_topic(participant.handle(), IdlTraits<T>::descriptor(), topic_name_.c_str(),
+                           topic_qos.get(), nullptr),
+          "creating the robot-filtered topic " + topic_name_));
+      dds_topic_filter filter{};
+      filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
+      filter.f.sample_arg = &RobotFilter::Accept;
+      filter.arg = filter_.get();
+      CheckDds(dds_set_topic_filter_extended(filtered_topic_.handle(), &filter),
+               "filtering " + topic_name_ + " by robot");
+      read_from = filtered_topic_.handle();
+    }
     reader_ =
-        Entity(CheckDds(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
+        Entity(CheckDds(dds_create_reader(participant.handle(), read_from, qos.get(), nullptr),
                         "creating a reader on " + topic_name_));
   }
 
   // Takes every available sample and calls `f(const T&, const dds_sample_info_t&)` for each
-  // valid one of this robot, in reception order. Returns how many were delivered.
+  // valid one, in reception order. Returns how many were delivered.
   template <typename F>
   int Take(F&& f) {
     constexpr int kBatch = 16;
@@ -104,13 +127,7 @@ class Reader {
       if (n < 0) throw DdsError("taking from " + topic_name_, n);
       for (int i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;  // dispose/unregister notifications
-        const T& sample = *static_cast<const T*>(samples[i]);
-        if (!robot_id_.empty() &&
-            std::strncmp(sample.robot_id, robot_id_.c_str(), sizeof(sample.robot_id)) != 0) {
-          ++other_robots_;
-          continue;
-        }
-        f(sample, infos[i]);
+        f(*static_cast<const T*>(samples[i]), infos[i]);
         ++delivered;
       }
       if (n > 0) CheckDds(dds_return_loan(reader_.handle(), samples, n), "returning a loan");
@@ -120,13 +137,28 @@ class Reader {
 
   dds_entity_t handle() const { return reader_.handle(); }
   const std::string& topic_name() const { return topic_name_; }
-  uint64_t other_robot_samples() const { return other_robots_; }
+  // Samples of other robots that DDS filtered out.
+  uint64_t other_robot_samples() const { return filter_ ? filter_->rejected.load() : 0; }
 
  private:
+  // The filter's argument: on the heap, so that its address stays put when the reader
+  // moves. Accept runs on Cyclone's receive threads.
+  struct RobotFilter {
+    std::string robot_id;
+    std::atomic<uint64_t> rejected{0};
+    static bool Accept(const void* sample, void* arg) {
+      auto* self = static_cast<RobotFilter*>(arg);
+      const T& s = *static_cast<const T*>(sample);
+      if (std::strncmp(s.robot_id, self->robot_id.c_str(), sizeof(s.robot_id)) == 0) return true;
+      self->rejected.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+  };
+
   std::string topic_name_;
-  std::string robot_id_;
+  std::unique_ptr<RobotFilter> filter_;
+  Entity filtered_topic_;  // declared before reader_: the reader goes first
   Entity reader_;
-  uint64_t other_robots_ = 0;
 };
 
 // Copies `id` into a fixed IDL string field (truncated to fit, always terminated).

@@ -13,16 +13,31 @@ void InputIntake::WatchHealth(dds_entity_t reader, const std::string& topic,
         if (on_change) on_change();
       });
   reactor_->OnLivelinessChanged(
-      reader, [this, topic, on_change](const dds_liveliness_changed_status_t& s) {
-        const uint32_t before = monitor_->alive_writers(topic);
-        monitor_->OnAliveWriters(topic, s.alive_count);
-        if (s.alive_count > 1 && s.alive_count != before) {
-          warnings_->Warn(topic + " writers", topic + ": " + std::to_string(s.alive_count) +
-                                                  " writers alive for this robot");
-        }
+      reader, [this, topic, reader, on_change](const dds_liveliness_changed_status_t& s) {
+        UpdateAliveWriters(topic, reader, s.alive_count);
         if (on_change) on_change();
       });
   qos_->WatchReader(reader, topic);
+}
+
+void InputIntake::UpdateAliveWriters(const std::string& topic, dds_entity_t reader,
+                                     uint32_t alive_on_topic) {
+  // DDS counts the writers of the topic, of every robot on the domain; once writers have
+  // sent this robot's samples, those of them still matched are the ones that count.
+  uint32_t alive = alive_on_topic;
+  const auto known = writers_.find(topic);
+  if (known != writers_.end() && !known->second.empty()) {
+    alive = 0;
+    for (const auto& [handle, writer] : known->second) {
+      if (dds::IsMatchedWriter(reader, handle)) ++alive;
+    }
+  }
+  const uint32_t before = monitor_->alive_writers(topic);
+  monitor_->OnAliveWriters(topic, alive);
+  if (alive > 1 && alive != before) {
+    warnings_->Warn(topic + " writers",
+                    topic + ": " + std::to_string(alive) + " writers alive for this robot");
+  }
 }
 
 bool InputIntake::FromChosenWriter(const std::string& topic, Duration silent_after,
@@ -35,21 +50,25 @@ bool InputIntake::FromChosenWriter(const std::string& topic, Duration silent_aft
         dds::MatchedWriterGuid(reader, info.publication_handle);
     if (!guid) return writers.empty();  // a writer already gone: not a candidate
     it = writers.emplace(info.publication_handle, Writer{*guid, now}).first;
+    // A restarted writer: its liveliness came before its first sample said whose it is.
+    UpdateAliveWriters(topic, reader, 0);
   }
   it->second.last_sample = now;
   if (writers.size() < 2) return true;
-  // The candidates: the writers still sending.
+  // The candidates: the writers still sending. The others stay known (they count as this
+  // robot's writers while they are matched) but are not chosen.
   const auto silence = std::chrono::nanoseconds(silent_after.ns());
-  for (auto w = writers.begin(); w != writers.end();) {
-    w = now - w->second.last_sample <= silence ? std::next(w) : writers.erase(w);
+  auto chosen = writers.end();
+  size_t sending = 0;
+  for (auto w = writers.begin(); w != writers.end(); ++w) {
+    if (now - w->second.last_sample > silence) continue;
+    ++sending;
+    if (chosen == writers.end() || w->second.guid < chosen->second.guid) chosen = w;
   }
-  if (writers.size() < 2) return true;
-  const auto chosen = std::min_element(writers.begin(), writers.end(), [](const auto& a, const auto& b) {
-    return a.second.guid < b.second.guid;
-  });
+  if (sending < 2) return true;
   if (chosen->first == info.publication_handle) return true;
   Dropped(topic, Status::Error("from a second writer of this robot's input (" +
-                               std::to_string(writers.size()) +
+                               std::to_string(sending) +
                                " writers sending: the one with the smallest GUID is taken)"));
   return false;
 }

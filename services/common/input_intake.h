@@ -34,7 +34,9 @@ class InputIntake {
 
   // Watches `reader` (of `topic`, already added to the monitor): its deadline misses and
   // its writers' liveliness go to the monitor, then `on_change` runs (the service
-  // publishes its health); incompatible QoS goes to the watch.
+  // publishes its health); incompatible QoS goes to the watch. The writers counted alive
+  // are this robot's (those that sent its samples, once one has; see FromChosenWriter),
+  // not every robot's on the domain.
   void WatchHealth(dds_entity_t reader, const std::string& topic, std::function<void()> on_change);
 
   // Converts `msg` into `sample`; one that does not convert is counted dropped on `topic`
@@ -57,6 +59,10 @@ class InputIntake {
   // began. `reader` is the input's reader.
   bool FromChosenWriter(const std::string& topic, Duration silent_after, dds_entity_t reader,
                         const dds_sample_info_t& info);
+
+  // The monitor's count of `topic`'s writers alive for this robot (DDS's `alive_on_topic`
+  // until a writer has sent this robot's samples).
+  void UpdateAliveWriters(const std::string& topic, dds_entity_t reader, uint32_t alive_on_topic);
 
   // Counts the samples that `seq` says were lost before it on `topic`, logging them.
   // Returns how many.

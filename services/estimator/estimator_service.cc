@@ -65,7 +65,8 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
   monitor_.AddInput(kClock, /*required=*/false);
   for (auto [reader, topic] :
        {std::pair{odometry_reader_.handle(), kOdometry}, std::pair{gyro_reader_.handle(), kGyro},
-        std::pair{lines_reader_.handle(), kLines}}) {
+        std::pair{lines_reader_.handle(), kLines}, std::pair{scan_reader_.handle(), kScan},
+        std::pair{clock_reader_.handle(), kClock}}) {
     intake_.WatchHealth(reader, topic, [this] { PublishHealth(false); });
   }
   // Of two writers of one input, one is taken (InputIntake::FromChosenWriter).

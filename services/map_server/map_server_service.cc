@@ -55,6 +55,10 @@ MapServerService::MapServerService(const MapServerOptions& options,
                                  });
   }
   monitor_.AddInput(kPose, /*required=*/false);
+  reactor_.OnLivelinessChanged(pose_reader_.handle(),
+                               [this](const dds_liveliness_changed_status_t& s) {
+                                 monitor_.OnWriterAlive(kPose, s.alive_count > 0);
+                               });
   reactor_.OnData(pose_reader_,
                   [this](const mrslam_PoseEstimate& m, const dds_sample_info_t&) { OnPose(m); });
   incompatible_qos_.WatchWriter(map_writer_.handle(), map_topic_.name());

@@ -74,6 +74,9 @@ void RecorderService::Record(const std::string& topic, const dds::TopicSpec& spe
   entities_.push_back(r);
   monitor_.AddInput(topic, /*required=*/false);
   incompatible_qos_.WatchReader(r->handle(), t->name());
+  reactor_.OnLivelinessChanged(r->handle(), [this, topic](const dds_liveliness_changed_status_t& s) {
+    monitor_.OnWriterAlive(topic, s.alive_count > 0);
+  });
   reactor_.OnData(*r, [this, topic](const Idl& msg, const dds_sample_info_t&) {
     Core core;
     const Status status = dds::FromIdl(msg, &core);

@@ -34,6 +34,13 @@ if(TARGET mrslam-estimator)
     DEPS mrslam::dds LABELS "integration;dds" TIMEOUT 180)
   add_dependencies(security_test mrslam-acquisition mrslam-line-extractor mrslam-estimator
     mrslam-map-server mrslam-pose-listener dds_peer)
+  mrslam_add_test(web_service_test SOURCES web_service_test.cc
+    DEPS mrslam::web_service PkgConfig::HTTPLIB nlohmann_json::nlohmann_json LABELS "integration;dds")
+  # The live view in headless Chromium, during a run of the services (a script).
+  add_test(NAME web_view_browser COMMAND ${PROJECT_SOURCE_DIR}/tests/system/web_view_test.sh
+    ${PROJECT_BINARY_DIR}/bin ${PROJECT_BINARY_DIR}/test-artifacts/web_view
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(web_view_browser PROPERTIES LABELS "system" TIMEOUT 180)
   mrslam_add_test(command_line_test SOURCES command_line_test.cc LABELS "integration")
   add_dependencies(command_line_test mrslam-acquisition mrslam-estimator mrslam_cli)
 endif()

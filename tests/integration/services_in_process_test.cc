@@ -175,6 +175,80 @@ TEST(ServicesInProcessTest, TwoWritersOfOneRobotsScansAreReportedUntilOneGoes) {
   EXPECT_EQ(service.inputs().State(&why), ServiceState::kOk) << why;
 }
 
+// Two wheelchairs on one domain, each with its own line extractor: each takes only its
+// own robot's scans, and when one robot's scanner goes, only that robot's extractor says
+// so (DDS counts writers and deadlines per topic, not per robot).
+TEST(ServicesInProcessTest, TwoRobotsOnOneDomainKeepTheirInputsAndTheirHealthApart) {
+  constexpr int kDomain = testing::kTwoRobotsDomain;
+  dds::Participant participant(kDomain, testing::LoopbackConfig());
+  auto options_of = [&](const std::string& robot) {
+    auto options = OnDomain<LineExtractorServiceOptions>(kDomain);
+    options.mutable_dds()->set_robot_id(robot);
+    return options;
+  };
+  LineExtractorService extractor1(options_of("wheelchair1"), participant);
+  LineExtractorService extractor2(options_of("wheelchair2"), participant);
+  dds::Participant robot1(kDomain, testing::LoopbackConfig());
+  dds::Participant robot2(kDomain, testing::LoopbackConfig());
+  dds::Topic<mrslam_LaserScan> topic1(robot1, dds::topics::kScan);
+  dds::Topic<mrslam_LaserScan> topic2(robot2, dds::topics::kScan);
+  auto scanner1 = std::make_unique<dds::Writer<mrslam_LaserScan>>(robot1, topic1);
+  dds::Writer<mrslam_LaserScan> scanner2(robot2, topic2);
+  auto spin = [&] {
+    extractor1.SpinOnce(Duration::Milliseconds(10));
+    extractor2.SpinOnce(Duration::Milliseconds(10));
+  };
+  ASSERT_TRUE(SpinUntil(spin, [&] { return scanner1->MatchedReaders() >= 2 && scanner2.MatchedReaders() >= 2; }));
+  mrslam_LaserScan msg;
+  uint64_t seq = 0;
+  bool robot1_scans = true;
+  auto write_both = [&](int n) {
+    for (int k = 0; k < n; ++k, ++seq) {
+      dds::ToIdl(RoomScan(seq, 100.0 + seq * 0.1), "wheelchair1", &msg);
+      if (robot1_scans) {
+        ASSERT_TRUE(scanner1->Write(msg).ok());
+      }
+      dds::ToIdl(RoomScan(seq, 100.0 + seq * 0.1), "wheelchair2", &msg);
+      ASSERT_TRUE(scanner2.Write(msg).ok());
+      const auto until = Clock::now() + std::chrono::milliseconds(100);
+      while (Clock::now() < until) spin();
+    }
+  };
+  write_both(5);
+  ASSERT_TRUE(SpinUntil(spin, [&] {
+    return extractor1.inputs().input("mrslam/scan").received == 5 &&
+           extractor2.inputs().input("mrslam/scan").received == 5;
+  }));
+  std::string why;
+  EXPECT_EQ(extractor1.inputs().alive_writers("mrslam/scan"), 1u);
+  EXPECT_EQ(extractor2.inputs().alive_writers("mrslam/scan"), 1u);
+  EXPECT_EQ(extractor1.inputs().State(&why), ServiceState::kOk) << why;
+  EXPECT_EQ(extractor2.inputs().State(&why), ServiceState::kOk) << why;
+
+  // wheelchair1's scanner falls silent (its process still there); wheelchair2's keeps
+  // scanning past the scan deadline (1 s): only wheelchair1's extractor misses it.
+  robot1_scans = false;
+  write_both(15);
+  EXPECT_GE(extractor1.inputs().input("mrslam/scan").deadline_misses, 1u);
+  EXPECT_EQ(extractor2.inputs().input("mrslam/scan").deadline_misses, 0u);
+  EXPECT_EQ(extractor2.inputs().State(&why), ServiceState::kOk) << why;
+
+  // Then it goes: wheelchair1's extractor has lost its writer, wheelchair2's has not,
+  // though a writer of mrslam/scan (wheelchair2's) is still alive on the domain.
+  scanner1.reset();
+  write_both(5);
+  ASSERT_TRUE(SpinUntil(spin, [&] { return extractor1.inputs().alive_writers("mrslam/scan") == 0; }));
+  EXPECT_EQ(extractor1.inputs().State(&why), ServiceState::kDegraded);
+  EXPECT_THAT(why, ::testing::HasSubstr("mrslam/scan: writer lost"));
+  const InputHealth& scans2 = extractor2.inputs().input("mrslam/scan");
+  EXPECT_EQ(scans2.received, 25u);
+  EXPECT_EQ(scans2.deadline_misses, 0u);
+  EXPECT_TRUE(scans2.writer_alive);
+  EXPECT_EQ(extractor2.inputs().alive_writers("mrslam/scan"), 1u);
+  EXPECT_EQ(extractor2.inputs().State(&why), ServiceState::kOk) << why;
+  EXPECT_EQ(extractor1.inputs().input("mrslam/scan").received, 5u);
+}
+
 LineMap OneWallMap(uint64_t version, double stamp_s) {
   LineMap map;
   map.version = version;

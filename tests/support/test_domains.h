@@ -44,6 +44,9 @@ enum TestDomain : int {
   kForgedInputsDomain = 152,
   kJumpBackDomain = 153,
   kMapOwnerDomain = 154,
+  kWebServiceDomain = 155,
+  kWebViewDomain = 156,  // tests/system/web_view_test.sh (a script: the number is written there)
+  kTwoRobotsDomain = 157,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),
