@@ -2,8 +2,8 @@
 # Installs every Debian package mrslam needs to build, test and run. Idempotent: quiet
 # and fast (one dpkg query) when everything is present; installs only what is missing.
 # Usage: deploy/install-deps.sh [--tests] [--print]
-#   --tests  also what only the tests need: Debian's chromium and Node.js with npm (the live
-#            view's browser test drives chromium with npm's puppeteer-core)
+#   --tests  also what only the tests need: Debian's chromium, Node.js with npm and curl
+#            (the live view's browser test drives chromium with npm's puppeteer-core)
 #   --print  lists the packages and exits
 set -euo pipefail
 
@@ -28,7 +28,7 @@ print=0
 for arg in "$@"; do
   case "$arg" in
     --tests)
-      PACKAGES+=(chromium nodejs)
+      PACKAGES+=(chromium nodejs curl)
       # Debian's nodejs comes without npm; other builds of it (NodeSource) bring their own.
       command -v npm >/dev/null || PACKAGES+=(npm) ;;
     --print) print=1 ;;

@@ -83,8 +83,10 @@ EstimatorService::EstimatorService(const EstimatorServiceOptions& options,
   reactor_.OnData(scan_reader_, [this](const mrslam_LaserScan& m, const dds_sample_info_t& i) {
     if (intake_.FromChosenWriter(kScan, *dds::topics::kScan.qos.deadline, scan_reader_.handle(), i)) OnScan(m);
   });
-  reactor_.OnData(clock_reader_,
-                  [this](const mrslam_Clock& m, const dds_sample_info_t&) { OnClock(m); });
+  // The clock has no deadline; a clock silent for a second has stopped ticking.
+  reactor_.OnData(clock_reader_, [this](const mrslam_Clock& m, const dds_sample_info_t& i) {
+    if (intake_.FromChosenWriter(kClock, Duration::Seconds(1), clock_reader_.handle(), i)) OnClock(m);
+  });
   if (!options.online_trajectory_out().empty()) {
     online_trajectory_.open(options.online_trajectory_out(), std::ios::app);
     if (!online_trajectory_) {

@@ -1,5 +1,5 @@
 # The two-host rig in network namespaces (root only; skipped with a reason otherwise).
-foreach(variant multicast unicast kill)
+foreach(variant multicast unicast kill two)
   add_test(NAME rig_${variant} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rig_test.sh ${variant}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(rig_${variant} PROPERTIES LABELS "system" TIMEOUT 180 RUN_SERIAL TRUE

@@ -5,8 +5,10 @@
 # the base station has caught up with the latest map; (kill) that with each service in
 # turn SIGKILLed and restarted nothing else stops, the map server reloads its saved map,
 # the estimator resumes in the same map frame and the run ends with the latest map on the
-# base station. Exit 77 (ctest: skipped) without root or ip netns, saying why.
-#   rig_test.sh multicast|unicast|kill
+# base station; (two) that two wheelchairs on one base station keep their maps,
+# recordings and trajectories apart and the live view shows both. Exit 77 (ctest:
+# skipped) without root or ip netns, saying why.
+#   rig_test.sh multicast|unicast|kill|two
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 variant=${1:-multicast}
@@ -23,6 +25,7 @@ args=(--rate 10 --out "$out")
 [[ $variant == multicast ]] && args+=(--cut-at 6 --cut-for 10)
 # At 5x the loop lasts about 43 s: a kill every 6 s, the last (acquisition) at about 30 s.
 [[ $variant == kill ]] && args=(--rate 5 --out "$out" --kill-each 6)
+[[ $variant == two ]] && args+=(--robots 2)
 export RIG_PREFIX=t${variant:0:1}
 deploy/rig/rig.sh run "${args[@]}" | tee "$out/rig.out" || { echo "FAIL: rig.sh run failed"; exit 1; }
 
@@ -32,8 +35,8 @@ if [[ $variant == kill ]]; then
   logs=$out/logs
   for s in mrslam-map-server mrslam-recorder mrslam-line-extractor mrslam-estimator mrslam-acquisition; do
     check "$s was killed and restarted" "grep -q 'restarted $s' $out/rig.out && [[ -s $logs/$s.2.log ]]"
-    check "while $s was down, the 4 others kept running" \
-      "grep -q 'while $s was down, 4 of 4 others kept running' $out/rig.out"
+    check "while $s was down, all the others kept running" \
+      "grep -Eq 'while $s was down, ([0-9]+) of \\1 others kept running' $out/rig.out"
   done
   check "the restarted map server reloaded its saved map" \
     "grep -Eq 'loaded .*map.lmap \\(version [1-9]' $logs/mrslam-map-server.2.log"
@@ -54,6 +57,44 @@ if [[ $variant == kill ]]; then
     "[[ -n '$ate' ]] && awk -v a='$ate' 'BEGIN { exit !(a < 0.5) }'"
   check "both recordings are kept (run.rec and run.1.rec)" "[[ -s $out/run.rec && -s $out/run.1.rec ]]"
   check "every process stopped cleanly" "! grep -l 'critical' $logs/*.log"
+  [[ $fail -eq 0 ]] && rm -rf "$out" || echo "logs in $out"
+  exit $fail
+fi
+if [[ $variant == two ]]; then
+  bin=${MRSLAM_BIN:-build/bin}
+  # ate TRAJECTORY TRUTH: the ATE (m), or nothing when the two share no stamps.
+  ate() { "$bin/mrslam" eval --trajectory "$1" --truth "$2" 2>/dev/null |
+    grep -Eo 'ate_rmse_m [0-9.]+' | grep -Eo '[0-9.]+$' | head -1; }
+  for r in wheelchair1 wheelchair2; do
+    o=$out/$r logs=$out/logs
+    other=wheelchair$([[ $r == wheelchair1 ]] && echo 2 || echo 1)
+    scans=$(wc -l <"$o/truth.txt" 2>/dev/null || echo 0)
+    rows=$(wc -l <"$o/trajectory.txt" 2>/dev/null || echo 0)
+    published=$(grep -o 'map version [0-9]*' "$logs/mrslam-estimator.$r.log" | grep -o '[0-9]*$')
+    served=$(grep -o 'map version [0-9]* (' "$logs/mrslam-map-server.$r.log" | grep -o '[0-9]*' | tail -1)
+    recorded=$(grep -o 'recorded [0-9]*' "$logs/mrslam-recorder.$r.log" | grep -o '[0-9]*')
+    check "$r estimated through its own run ($rows of $scans scans)" \
+      "[[ $scans -gt 100 && $rows -ge $((scans - 5)) && $rows -le $scans ]]"
+    own=$(ate "$o/trajectory.txt" "$o/truth.txt")
+    check "$r's trajectory follows its own truth (ATE ${own:-none} m < 0.5 m)" \
+      "[[ -n '$own' ]] && awk -v a='$own' 'BEGIN { exit !(a < 0.5) }'"
+    theirs=$(ate "$o/trajectory.txt" "$out/$other/truth.txt")
+    check "$r's trajectory is not $other's (ATE against $other's truth ${theirs:-none: no common stamps} m)" \
+      "[[ -z '$theirs' ]] || awk -v a='$theirs' 'BEGIN { exit !(a > 2) }'"
+    check "the base station saved $r's map apart ($o/map.lmap)" "[[ -s $o/map.lmap ]]"
+    check "the base station serves $r's latest map (version ${served:-none} of ${published:-none})" \
+      "[[ -n '$published' && '$served' == '$published' ]]"
+    check "$r's map server refused nothing (no other robot's update came near it)" \
+      "! grep -q 'refused a map update' $logs/mrslam-map-server.$r.log"
+    check "the base station recorded $r's run apart (${recorded:-0} samples)" \
+      "[[ ${recorded:-0} -gt 1000 && -s $o/run.rec ]]"
+    check "the live view shows $r's pose and map" \
+      "node -e 'const s = require(\"$out/web_state.json\"); const r = s.robots[\"$r\"];
+        process.exit(r && r.pose && r.map && r.map.version == $published && r.trajectory.length > 10 ? 0 : 1)'"
+  done
+  [[ $(cmp -s "$out/wheelchair1/truth.txt" "$out/wheelchair2/truth.txt"; echo $?) -ne 0 ]] ||
+    { echo "FAIL: the two robots ran the same world: the checks above could not tell them apart"; fail=1; }
+  check "every process stopped cleanly" "! grep -l 'critical' $out/logs/*.log"
   [[ $fail -eq 0 ]] && rm -rf "$out" || echo "logs in $out"
   exit $fail
 fi

@@ -47,21 +47,23 @@ function drawMap(state) {
     const color = colorOf(id);
     const g = el('g', { class: 'robot-layer', 'data-robot': id }, world);
     for (const l of (robot.map ? robot.map.lines : [])) {
-      el('line', { class: 'landmark', x1: l[0], y1: l[1], x2: l[2], y2: l[3], stroke: '#222',
-                   'stroke-linecap': 'round', ...stroke(3) }, g);
+      // Each robot's map in its own colour: two wheelchairs' maps are two maps.
+      el('line', { class: 'landmark', x1: l[0], y1: l[1], x2: l[2], y2: l[3], stroke: color,
+                   'stroke-linecap': 'round', ...stroke(3.5) }, g);
     }
     if (robot.trajectory.length > 1) {
-      el('polyline', { class: 'trajectory', fill: 'none', stroke: color, 'stroke-opacity': 0.6,
-                       points: robot.trajectory.map((p) => p.join(',')).join(' '), ...stroke(2) }, g);
+      el('polyline', { class: 'trajectory', fill: 'none', stroke: color, 'stroke-opacity': 0.45,
+                       'stroke-dasharray': '4 3', points: robot.trajectory.map((p) => p.join(',')).join(' '),
+                       ...stroke(1.5) }, g);
     }
     if (robot.pose) {
       const p = robot.pose;
       for (const q of robot.scan.points) {
-        el('circle', { class: 'scan-point', cx: q[0], cy: q[1], r: 0.03, fill: color, 'fill-opacity': 0.5 }, g);
+        el('circle', { class: 'scan-point', cx: q[0], cy: q[1], r: 0.04, fill: '#555', 'fill-opacity': 0.6 }, g);
       }
       for (const l of robot.scan.lines) {
-        el('line', { class: 'scan-line', x1: l[0], y1: l[1], x2: l[2], y2: l[3], stroke: color,
-                     'stroke-opacity': 0.8, ...stroke(2) }, g);
+        el('line', { class: 'scan-line', x1: l[0], y1: l[1], x2: l[2], y2: l[3], stroke: '#f9a825',
+                     'stroke-opacity': 0.9, ...stroke(2.5) }, g);
       }
       const deg = (a) => (a * 180) / Math.PI;
       el('ellipse', { class: 'pose-ellipse', cx: p.x, cy: p.y, rx: Math.max(p.ellipse.major, 0.01),

@@ -1,12 +1,13 @@
 // Drives headless Chromium (Debian's /usr/bin/chromium) against a running mrslam-web:
-//   node web_view_check.mjs URL KILL_PID KILL_SERVICE SCREENSHOT [DEADLINE_S] [ROBOTS]
-// Checks that the map's lines are drawn, that each robot's pose moves, then kills
-// KILL_PID (SIGKILL) and checks that KILL_SERVICE's health entry turns red (lost) within
-// DEADLINE_S; keeps a screenshot of the page after that. Prints ok:/FAIL: lines; exits 1
+//   node web_view_check.mjs URL KILL_PID SERVICE@ROBOT SCREENSHOT [DEADLINE_S] [ROBOTS]
+// Checks that the map's lines are drawn, that each robot's pose (ROBOTS, comma-separated)
+// moves, then kills KILL_PID (SIGKILL) and checks that the health entry of SERVICE of
+// ROBOT turns red (lost) within DEADLINE_S; keeps a screenshot of the page after that. Prints ok:/FAIL: lines; exits 1
 // on the first failure.
 import puppeteer from 'puppeteer-core';
 
-const [url, killPid, killService, screenshot, deadlineArg, robotsArg] = process.argv.slice(2);
+const [url, killPid, killEntry, screenshot, deadlineArg, robotsArg] = process.argv.slice(2);
+const [killService, killRobot] = killEntry.split('@');
 const deadline = Number(deadlineArg || 4);
 const robots = (robotsArg || 'wheelchair').split(',');
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -41,6 +42,11 @@ try {
   const lines = await waitFor(page, 40, () => document.querySelectorAll('#map line.landmark').length);
   if (!(lines > 0)) fail('no map lines drawn within 40 s');
   ok(`map lines drawn (${lines})`);
+  const layers = await waitFor(page, 20, (n) => {
+    const drawn = document.querySelectorAll('.robot-layer').length;
+    return drawn >= n ? drawn : 0;
+  }, robots.length);
+  if (layers < robots.length) fail(`${layers} robots drawn, not ${robots.length}`);
 
   for (const robot of robots) {
     const posAt = () => page.evaluate((id) => {
@@ -69,13 +75,13 @@ try {
     ok(`${robot}: ellipse, trajectory and ${drawn.points} scan points drawn`);
   }
 
-  const selector = `.service[data-service="${killService}"]`;
+  const selector = `.service[data-service="${killService}"][data-robot="${killRobot}"]`;
   const before = await waitFor(page, 10, (s) => {
     const e = document.querySelector(s);
     return e && e.dataset.level === 'ok' ? e.dataset.level : null;
   }, selector);
-  if (before !== 'ok') fail(`${killService}: not shown ok before the kill`);
-  ok(`${killService}: shown ok`);
+  if (before !== 'ok') fail(`${killEntry}: not shown ok before the kill`);
+  ok(`${killEntry}: shown ok`);
   const killedAt = Date.now();
   process.kill(Number(killPid), 'SIGKILL');
   const red = await waitFor(page, deadline + 2, (s) => {
@@ -85,12 +91,22 @@ try {
     return e.dataset.level === 'lost' ? color : null;
   }, selector);
   const after = (Date.now() - killedAt) / 1000;
-  if (!red) fail(`${killService}: not shown lost ${after.toFixed(1)} s after SIGKILL`);
-  if (red !== 'rgb(198, 40, 40)') fail(`${killService}: lost but drawn ${red}, not red`);
-  if (after > deadline) fail(`${killService}: red after ${after.toFixed(1)} s, deadline ${deadline} s`);
-  ok(`${killService}: red ${after.toFixed(1)} s after SIGKILL (deadline ${deadline} s)`);
+  if (!red) fail(`${killEntry}: not shown lost ${after.toFixed(1)} s after SIGKILL`);
+  if (red !== 'rgb(198, 40, 40)') fail(`${killEntry}: lost but drawn ${red}, not red`);
+  if (after > deadline) fail(`${killEntry}: red after ${after.toFixed(1)} s, deadline ${deadline} s`);
+  ok(`${killEntry}: red ${after.toFixed(1)} s after SIGKILL (deadline ${deadline} s)`);
+  // The same service of the other robot is still heard.
+  const otherRobots = robots.filter((r) => r !== killRobot);
+  for (const r of otherRobots) {
+    const level = await page.evaluate((sel) => {
+      const e = document.querySelector(sel);
+      return e ? e.dataset.level : null;
+    }, `.service[data-service="${killService}"][data-robot="${r}"]`);
+    if (level === 'lost' || level === null) fail(`${killService}@${r}: ${level} after ${killEntry} was killed`);
+    ok(`${killService}@${r}: still ${level}`);
+  }
 
-  await page.screenshot({ path: screenshot });
+  await page.screenshot({ path: screenshot, fullPage: true });
   ok(`screenshot ${screenshot}`);
   const outside = requests.filter((u) => !u.startsWith(new URL(url).origin));
   if (outside.length) fail(`requests outside the base station: ${outside.join(' ')}`);
