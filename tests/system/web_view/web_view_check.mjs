@@ -108,6 +108,19 @@ try {
 
   await page.screenshot({ path: screenshot, fullPage: true });
   ok(`screenshot ${screenshot}`);
+  // A tablet held upright: the page fits its width (nothing to scroll sideways) and the
+  // map keeps most of it.
+  await page.setViewport({ width: 800, height: 1280, deviceScaleFactor: 1, isMobile: true, hasTouch: true });
+  await sleep(600);
+  const fit = await page.evaluate(() => ({
+    overflow: document.documentElement.scrollWidth - window.innerWidth,
+    map: document.getElementById('map').getBoundingClientRect().width / window.innerWidth,
+  }));
+  if (fit.overflow > 0) fail(`on a tablet the page is ${fit.overflow} px wider than the screen`);
+  if (fit.map < 0.9) fail(`on a tablet the map takes ${(fit.map * 100).toFixed(0)} % of the width`);
+  const tablet = screenshot.replace(/\.png$/, '_tablet.png');
+  await page.screenshot({ path: tablet, fullPage: true });
+  ok(`fits a tablet held upright (map ${(fit.map * 100).toFixed(0)} % of the width); screenshot ${tablet}`);
   const outside = requests.filter((u) => !u.startsWith(new URL(url).origin));
   if (outside.length) fail(`requests outside the base station: ${outside.join(' ')}`);
   ok('nothing loaded from outside the base station');
