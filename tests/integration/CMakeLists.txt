@@ -19,7 +19,8 @@ if(TARGET mrslam-estimator)
     mrslam-line-extractor mrslam-recorder)
   mrslam_add_test(deploy_configs_test SOURCES deploy_configs_test.cc
     DEPS mrslam::acquisition_service mrslam::estimator_service mrslam::line_extractor_service
-      mrslam::map_server_service mrslam::recorder_service mrslam::config mrslam::estimator_config
+      mrslam::map_server_service mrslam::recorder_service mrslam::web_service mrslam::config
+      mrslam::estimator_config
     LABELS "integration")
   mrslam_add_test(live_offline_test SOURCES live_offline_test.cc
     DEPS mrslam::eval mrslam::dds LABELS "integration;dds" TIMEOUT 300)

@@ -25,6 +25,7 @@
 #include "services/line_extractor/line_extractor_options.pb.h"
 #include "services/map_server/map_server_options.pb.h"
 #include "services/recorder/recorder_options.pb.h"
+#include "services/web/web_options.pb.h"
 
 namespace mrslam {
 namespace {
@@ -42,6 +43,7 @@ const google::protobuf::Message* Prototype(const std::string& name) {
       {"mrslam.MapServerOptions", &MapServerOptions::default_instance()},
       {"mrslam.MotionModelOptions", &MotionModelOptions::default_instance()},
       {"mrslam.RecorderOptions", &RecorderOptions::default_instance()},
+      {"mrslam.WebOptions", &WebOptions::default_instance()},
   };
   auto it = kKnown.find(name);
   return it == kKnown.end() ? nullptr : it->second;
