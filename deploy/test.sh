@@ -5,19 +5,24 @@
 # libraries and unit tests with AddressSanitizer + UndefinedBehaviorSanitizer and runs the
 # unit tests there. Each test is compiled and run once (compiling the unit tests in both
 # builds took CI to 29.5 min of its 30 on a slow two-core machine). --no-sanitize: one
-# plain build with every test, unit tests included.
+# plain build with every test, unit tests included. Between the two, where Docker can
+# start (root, a dockerd that starts), deploy/compose-test.sh builds the image and runs
+# docker/docker-compose.yml for real (elsewhere it says why not and is skipped; a failure
+# where Docker runs fails the test). --no-compose leaves it out.
 #
-#   deploy/test.sh [--no-sanitize] [--jobs N]
+#   deploy/test.sh [--no-sanitize] [--no-compose] [--jobs N]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 sanitize=1
+compose=1
 jobs=$(nproc)
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --no-sanitize) sanitize=0 ;;
+    --no-compose) compose=0 ;;
     --jobs) jobs="$2"; shift ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "test.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
@@ -41,6 +46,19 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMRSLAM_WERROR=O
 cmake --build build -j"$jobs"
 echo "== ctest (all but the benchmarks$([[ $unit_here -eq 1 ]] || echo ', the unit tests'))"
 ctest --test-dir build -LE bench -j"$jobs" --output-on-failure --timeout 300
+
+if [[ $compose -eq 1 ]]; then
+  # After ctest, not beside it: the image build takes both cores.
+  echo "== docker compose: the two-robot rig in containers (deploy/compose-test.sh)"
+  compose_rc=0
+  deploy/compose-test.sh || compose_rc=$?
+  if [[ $compose_rc -eq 77 ]]; then
+    echo "== compose test skipped: Docker cannot run here (the SKIP line above says why)"
+  elif [[ $compose_rc -ne 0 ]]; then
+    echo "== compose test failed (exit $compose_rc)"
+    exit "$compose_rc"
+  fi
+fi
 
 if [[ $sanitize -eq 1 ]]; then
   # The unit tests cover every library the services are made of; the services themselves
