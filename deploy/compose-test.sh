@@ -69,8 +69,9 @@ if [[ ${#missing[@]} -gt 0 ]]; then
   fi
   # policy-rc.d: the package must not start the system's own dockerd.
   had_policy=0; [[ -e /usr/sbin/policy-rc.d ]] && had_policy=1
-  [[ $had_policy -eq 1 ]] || printf '#!/bin/sh\nexit 101\n' >/usr/sbin/policy-rc.d
-  chmod +x /usr/sbin/policy-rc.d
+  if [[ $had_policy -eq 0 ]]; then
+    printf '#!/bin/sh\nexit 101\n' >/usr/sbin/policy-rc.d && chmod +x /usr/sbin/policy-rc.d
+  fi
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/tmp/compose-test-apt.$$.log 2>&1
   apt_rc=$?
   [[ $had_policy -eq 1 ]] || rm -f /usr/sbin/policy-rc.d
@@ -295,6 +296,13 @@ for r in "${robots[@]}"; do
     "[[ ${poses:-0} -gt 1000 && -s $bs/run.rec ]]"
   check "$r: the wheelchair's volume holds only its own folder" \
     "[[ \$(ls $out/$r) == $r ]]"
+  # Its recording holds its own run only: no more scans than its simulator made, and most
+  # of them (a recorder that took the other robot's samples too would hold both runs').
+  recorded=$(docker run --rm --network none -v "$out:/out:ro" mrslam \
+    mrslam convert --in "/out/basestation/$r/run.rec" --out /tmp/run.clf 2>&1 |
+    grep -Eo '[0-9]+ scans' | grep -Eo '[0-9]+' | tail -1)
+  check "$r: its recording holds its own run only (${recorded:-no} scans, its simulator made $scans)" \
+    "[[ -n '$recorded' ]] && (( $recorded <= $scans && $recorded * 10 >= $scans * 9 ))"
 done
 # Apart: each trajectory fits its own robot's ground truth (as the rig's ATE check) and not
 # the other's, which a mix of the two robots' data would not give.

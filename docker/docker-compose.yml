@@ -70,9 +70,12 @@ services:
   wheelchair1-acquisition:
     <<: *wheelchair1
     network_mode: "service:wheelchair1-line-extractor"
-    depends_on: [wheelchair1-line-extractor, wheelchair1-estimator, basestation-map-server-wheelchair1]
-    # A replay restarted from its start would send the estimator back in data time; the rig
-    # restarts it with --start-offset instead. A real sensor driver would restart here.
+    depends_on: [wheelchair1-line-extractor, wheelchair1-estimator,
+                 basestation-map-server-wheelchair1, basestation-recorder-wheelchair1]
+    # Started after its consumers (it waits for readers of its scans, but with two robots
+    # on one domain the other robot's readers count too). A replay restarted from its start
+    # would send the estimator back in data time; the rig restarts it with --start-offset
+    # instead. A real sensor driver would restart here.
     restart: "no"
     command: >-
       mrslam-acquisition --config deploy/config/acquisition.pbtxt --domain 7
@@ -103,7 +106,8 @@ services:
   wheelchair2-acquisition:
     <<: *wheelchair2
     network_mode: "service:wheelchair2-line-extractor"
-    depends_on: [wheelchair2-line-extractor, wheelchair2-estimator, basestation-map-server-wheelchair2]
+    depends_on: [wheelchair2-line-extractor, wheelchair2-estimator,
+                 basestation-map-server-wheelchair2, basestation-recorder-wheelchair2]
     restart: "no"
     command: >-
       mrslam-acquisition --config deploy/config/acquisition.pbtxt --domain 7
