@@ -94,6 +94,26 @@ mkdir -p "$out/logs"
 export DOCKER_HOST=unix://$run_dir/docker.sock
 dockerd_pid=""
 up=0
+# stop_dockerd PID RUN_DIR: stops a dockerd of this script by its PID (SIGTERM, SIGKILL
+# after 20 s), the containerd it started likewise, and unmounts what it left in RUN_DIR.
+stop_dockerd() {
+  local pid=$1 dir=$2 containerd_pid
+  containerd_pid=$(cat "$dir/exec/containerd/containerd.pid" 2>/dev/null || true)
+  kill -TERM "$pid" 2>/dev/null || true
+  for _ in $(seq 200); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$pid" 2>/dev/null; then
+    echo "compose-test: dockerd $pid did not stop in 20 s: SIGKILL"
+    kill -KILL "$pid" 2>/dev/null || true
+  fi
+  wait "$pid" 2>/dev/null || true
+  # The containerd dockerd started stops with it; should it not, by its own PID.
+  if [[ -n $containerd_pid ]] && kill -0 "$containerd_pid" 2>/dev/null; then
+    sleep 2; kill -KILL "$containerd_pid" 2>/dev/null || true
+  fi
+  # What dockerd leaves mounted under its exec root (its netns/default).
+  awk -v d="$dir/" 'index($2, d) == 1 { print $2 }' /proc/mounts | sort -r |
+    while read -r m; do umount "$m" 2>/dev/null || umount -l "$m" 2>/dev/null || true; done
+}
 cleanup() {
   local rc=$?
   trap - EXIT INT TERM
@@ -102,36 +122,32 @@ cleanup() {
       { echo "compose-test: docker-compose down failed:"; tail -5 "$out/logs/down.log"; }
   fi
   if [[ -n $dockerd_pid ]]; then
-    local containerd_pid
-    containerd_pid=$(cat "$run_dir/exec/containerd/containerd.pid" 2>/dev/null || true)
-    kill -TERM "$dockerd_pid" 2>/dev/null || true
-    for _ in $(seq 200); do kill -0 "$dockerd_pid" 2>/dev/null || break; sleep 0.1; done
-    if kill -0 "$dockerd_pid" 2>/dev/null; then
-      echo "compose-test: dockerd $dockerd_pid did not stop in 20 s: SIGKILL"
-      kill -KILL "$dockerd_pid" 2>/dev/null || true
-    fi
-    wait "$dockerd_pid" 2>/dev/null || true
-    # The containerd dockerd started stops with it; should it not, by its own PID.
-    if [[ -n $containerd_pid ]] && kill -0 "$containerd_pid" 2>/dev/null; then
-      sleep 2; kill -KILL "$containerd_pid" 2>/dev/null || true
-    fi
+    stop_dockerd "$dockerd_pid" "$run_dir"
+    rm -f "$data_root.owner"
   fi
   cp "$run_dir/dockerd.log" "$out/logs/dockerd.log" 2>/dev/null || true
-  # What dockerd leaves mounted under its exec root (its netns/default).
-  awk -v d="$run_dir/" 'index($2, d) == 1 { print $2 }' /proc/mounts | sort -r |
-    while read -r m; do umount "$m" 2>/dev/null || umount -l "$m" 2>/dev/null || true; done
   rm -rf "$run_dir"
   if [[ $rc -eq 0 && $keep -eq 0 ]]; then rm -rf "$out"; else echo "compose-test: logs in $out"; fi
   exit "$rc"
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
-# nice: the image build runs under this dockerd and must not starve the rest of CI.
+# A run killed outright (SIGKILL, a CI timeout) left its dockerd on this data root: stop it,
+# by the PID it wrote, if that process is still that dockerd.
+if read -r old_pid old_dir <"$data_root.owner" 2>/dev/null &&
+   tr '\0' ' ' <"/proc/$old_pid/cmdline" 2>/dev/null | grep -q "^dockerd --data-root $data_root "; then
+  echo "compose-test: stopping dockerd $old_pid, left by an interrupted run"
+  stop_dockerd "$old_pid" "$old_dir"
+  rm -rf "$old_dir"
+fi
+# nice: the image build runs under this dockerd and must not starve the rest of CI. 9>&-:
+# the lock is this script's, not dockerd's nor its children's.
 nice -n 10 dockerd --data-root "$data_root" --exec-root "$run_dir/exec" \
   --pidfile "$run_dir/dockerd.pid" -H "$DOCKER_HOST" \
   --iptables=false --ip-masq=false --ip-forward=false --bridge=none \
-  >"$run_dir/dockerd.log" 2>&1 &
+  >"$run_dir/dockerd.log" 2>&1 9>&- &
 dockerd_pid=$!
+echo "$dockerd_pid $run_dir" >"$data_root.owner"
 for _ in $(seq 120); do
   docker version >/dev/null 2>&1 && break
   kill -0 "$dockerd_pid" 2>/dev/null || break
@@ -141,6 +157,16 @@ if ! docker version >/dev/null 2>&1; then
   tail -5 "$run_dir/dockerd.log"
   skip "dockerd would not start here (its log above)"
 fi
+# This dockerd serves this script only: what an interrupted run left in it (containers,
+# the network holding the rig's subnet, volumes) goes.
+leftover=$(docker ps -aq)
+if [[ -n $leftover ]]; then
+  echo "compose-test: removing $(wc -w <<<"$leftover") container(s) left by an interrupted run"
+  # shellcheck disable=SC2086
+  docker rm -f $leftover >/dev/null
+fi
+docker network prune -f >/dev/null
+docker volume prune -f >/dev/null
 echo "compose-test: dockerd $dockerd_pid on $DOCKER_HOST, data root $data_root"
 
 # ---------------------------------------------------------------------------------------
