@@ -255,8 +255,8 @@ check() {
 state_of() { docker inspect -f '{{.State.Status}} {{.State.ExitCode}}' "$1" 2>/dev/null; }
 declare -A acq=()
 for r in "${robots[@]}"; do acq[$r]=$(id_of "$r-acquisition"); done
-# The loop and the L-shape last about 230 s of data time each: about 25 s at rate 10, and
-# the estimators need not keep up in real time; 300 s is far beyond a slow machine's run.
+# The loop and the L-shape are 215 and 240 s of data time: 22 and 24 s at rate 10, after
+# up to 10 s of waiting for readers. 300 s is far beyond a slow machine's run.
 for _ in $(seq 600); do
   running=0
   for r in "${robots[@]}"; do [[ $(state_of "${acq[$r]}") == running* ]] && running=1; done
