@@ -134,7 +134,7 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 # A run killed outright (SIGKILL, a CI timeout) left its dockerd on this data root: stop it,
 # by the PID it wrote, if that process is still that dockerd.
-if read -r old_pid old_dir <"$data_root.owner" 2>/dev/null &&
+if [[ -f $data_root.owner ]] && read -r old_pid old_dir <"$data_root.owner" &&
    tr '\0' ' ' <"/proc/$old_pid/cmdline" 2>/dev/null | grep -q "^dockerd --data-root $data_root "; then
   echo "compose-test: stopping dockerd $old_pid, left by an interrupted run"
   stop_dockerd "$old_pid" "$old_dir"
