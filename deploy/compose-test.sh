@@ -218,15 +218,10 @@ stage "keystore and up"
 deploy/security/make-keystore.sh docker/keystore >/dev/null || { echo "FAIL: make-keystore.sh"; exit 1; }
 services=$(docker-compose -f "$compose_file" -p "$project" config --services) ||
   { echo "FAIL: docker-compose config"; exit 1; }
-# >>> The web view (services/web, mrslam-web). Until it is in the image, its service is left
-# out and not checked; once it is, it runs and is checked below ("web view").
-web=1
+# The web view (services/web, mrslam-web) is part of the image and of the rig.
 if ! in_image 'command -v mrslam-web >/dev/null && test -f deploy/config/web.pbtxt'; then
-  web=0
-  services=$(grep -vx basestation-web <<<"$services")
-  echo "skip: mrslam-web or deploy/config/web.pbtxt is not in the image: the web view is not run"
+  echo "FAIL: mrslam-web or deploy/config/web.pbtxt is not in the image"; exit 1
 fi
-# <<<
 # shellcheck disable=SC2086
 if ! docker-compose -f "$compose_file" -p "$project" up -d --no-build $services \
     >"$out/logs/up.log" 2>&1; then
@@ -269,18 +264,18 @@ done
 # As the rig: let the base station catch up with the last map update before stopping.
 sleep 2
 
-# >>> The web view: GET / and GET /api/state from this host over the test's own bridge
+# The web view: GET / and GET /api/state from this host over the test's own bridge
 # (10.250.0.1 is this host's end of it), before the services are stopped.
-if [[ $web -eq 1 ]]; then
-  page=$(curl --noproxy '*' -fsS -m 10 http://10.250.0.3:8480/ 2>"$out/logs/web-curl.log" || true)
-  state=$(curl --noproxy '*' -fsS -m 10 http://10.250.0.3:8480/api/state 2>>"$out/logs/web-curl.log" || true)
-  printf '%s\n' "$state" >"$out/logs/web-state.json"
-  check "web view: GET http://10.250.0.3:8480/ returns the page (${#page} bytes)" "[[ -n \$page ]]"
-  for r in "${robots[@]}"; do
-    check "web view: GET /api/state has heard $r" "grep -q '\"$r\"' <<<\"\$state\""
-  done
-fi
-# <<<
+page=$(curl --noproxy '*' -fsS -m 10 http://10.250.0.3:8480/ 2>"$out/logs/web-curl.log" || true)
+state=$(curl --noproxy '*' -fsS -m 10 http://10.250.0.3:8480/api/state 2>>"$out/logs/web-curl.log" || true)
+printf '%s\n' "$state" >"$out/logs/web-state.json"
+check "web view: GET http://10.250.0.3:8480/ returns the page (${#page} bytes)" \
+  "grep -q 'src=\"/app.js\"' <<<\"\$page\""
+for r in "${robots[@]}"; do
+  check "web view: GET /api/state has heard $r" "grep -q '\"$r\":{' <<<\"\$state\""
+done
+poses=$(grep -o '"pose":{' <<<"$state" | wc -l)
+check "web view: both robots' poses drawn ($poses)" "[[ $poses -eq ${#robots[@]} ]]"
 
 # ---------------------------------------------------------------------------------------
 stage "stop and collect"

@@ -16,10 +16,10 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
 
 FROM debian:bookworm AS runtime
 # The shared libraries the binaries link (Cyclone DDS with its security plugins, Protobuf,
-# spdlog/fmt, OpenSSL).
+# spdlog/fmt, OpenSSL, cpp-httplib for the live view).
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends \
-      libddsc0debian libprotobuf32 libspdlog1.10 libfmt9 libssl3 \
+      libddsc0debian libprotobuf32 libspdlog1.10 libfmt9 libssl3 libcpp-httplib0.11 \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/mrslam /opt/mrslam
 COPY deploy /opt/mrslam/deploy

@@ -65,7 +65,7 @@ for s in $services; do
   [[ $host == basestation ]] && robot=${s##*-}
   [[ $bin == mrslam-web ]] && robot=""
   if [[ $bin != mrslam-web ]]; then
-    rig_config=$(grep -A1 "$bin)" "$rig" | grep -o 'deploy/config/[a-z_]*\.pbtxt' | head -1)
+    rig_config=$(grep -A4 "$bin)" "$rig" | grep -o 'deploy/config/[a-z_]*\.pbtxt' | head -1)
     check "$s: $bin with the rig's config (${rig_config:-none})" \
       "[[ -n '$rig_config' ]] && block $s | grep -q -- '--config $rig_config'"
   fi
