@@ -7,6 +7,7 @@ mrslam_add_library(dds
     entity.h
     idl_traits.h
     matched_writers.h matched_writers.cc
+    matched_readers.h matched_readers.cc
     participant.h participant.cc
     qos_profiles.h qos_profiles.cc
     reactor.h reactor.cc

@@ -15,6 +15,7 @@
 #include "common/dds/dds_error.h"
 #include "common/dds/entity.h"
 #include "common/dds/idl_traits.h"
+#include "common/dds/matched_readers.h"
 #include "common/dds/participant.h"
 #include "common/dds/qos_profiles.h"
 #include "common/status/status.h"
@@ -92,6 +93,8 @@ class Reader {
     Qos qos(qos_override ? *qos_override : topic.spec().qos);
     dds_entity_t read_from = topic.handle();
     if (!robot_id.empty()) {
+      // Writers can tell this robot's readers from another's (MatchedReadersOfRobot).
+      SetRobotUserData(robot_id, qos.get());
       // Cyclone filters per topic entity: a topic entity of the reader's own, on the same
       // DDS topic, carries the filter.
       filter_ = std::make_unique<RobotFilter>();

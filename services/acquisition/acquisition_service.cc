@@ -115,8 +115,11 @@ void AcquisitionService::WaitForReaders() {
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(options_.wait_for_readers_s()));
   while (std::chrono::steady_clock::now() < give_up) {
-    if (scan_writer_.MatchedReaders() >= static_cast<uint32_t>(options_.min_scan_readers()) &&
-        odometry_writer_.MatchedReaders() > 0) {
+    // Readers that take this robot's samples: on a domain with several wheelchairs,
+    // another robot's line extractor is matched too, but filters all of these out.
+    if (dds::MatchedReadersOfRobot(scan_writer_.handle(), robot_id_) >=
+            static_cast<uint32_t>(options_.min_scan_readers()) &&
+        dds::MatchedReadersOfRobot(odometry_writer_.handle(), robot_id_) > 0) {
       WaitUntil(std::chrono::steady_clock::now() +
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                     std::chrono::duration<double>(options_.settle_s())));
@@ -124,7 +127,10 @@ void AcquisitionService::WaitForReaders() {
     }
     if (!WaitUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(20))) return;
   }
-  spdlog::warn("starting with {} reader(s) of mrslam/scan and {} of mrslam/odometry",
+  spdlog::warn("starting with {} reader(s) of robot \"{}\"'s mrslam/scan and {} of its "
+               "mrslam/odometry ({} and {} matched in all)",
+               dds::MatchedReadersOfRobot(scan_writer_.handle(), robot_id_), robot_id_,
+               dds::MatchedReadersOfRobot(odometry_writer_.handle(), robot_id_),
                scan_writer_.MatchedReaders(), odometry_writer_.MatchedReaders());
 }
 

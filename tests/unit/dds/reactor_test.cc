@@ -56,6 +56,20 @@ TEST_F(ReactorTest, DispatchesDataOfItsRobotOnlyAndMatches) {
   EXPECT_EQ(reader_.other_robot_samples(), 1u);
 }
 
+TEST_F(ReactorTest, AWriterCountsTheReadersOfItsRobotAndOfAnyRobotButNotOfAnother) {
+  Reader<mrslam_YawRate> other_robot(participant_, topic_, "chair2");
+  Reader<mrslam_YawRate> any_robot(participant_, topic_);  // a viewer of every robot
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (writer_.MatchedReaders() < 3 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(writer_.MatchedReaders(), 3u);
+  EXPECT_EQ(MatchedReadersOfRobot(writer_.handle(), "chair1"), 2u);  // its own + any
+  EXPECT_EQ(MatchedReadersOfRobot(writer_.handle(), "chair2"), 2u);
+  EXPECT_EQ(MatchedReadersOfRobot(writer_.handle(), "chair3"), 1u);  // any robot's only
+  EXPECT_EQ(MatchedReadersOfRobot(writer_.handle(), "chair"), 1u);   // the whole id
+}
+
 TEST_F(ReactorTest, StopFromAnotherThreadEndsRun) {
   int idle_calls = 0;
   std::thread stopper([this] {
