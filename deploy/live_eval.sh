@@ -6,10 +6,12 @@
 # each, seed by seed, then the mean, median and worst of both and their ratio.
 #
 #   deploy/live_eval.sh LOG [--rate X] [--seeds N] [--first-seed S] [--relations FILE]
-#                       [--sensor-mount X Y YAW] [--domain D] [--out DIR] [--no-build]
+#                       [--truth FILE] [--sensor-mount X Y YAW] [--domain D] [--out DIR]
+#                       [--no-build]
 #
 # LOG is a CARMEN log or a recording; its relations default to LOG with the extension
-# .relations. --rate 10 (default) replays ten times faster than real time: intel.clf
+# .relations. --truth GT (a simulated run's `stamp x y theta`) gives the ATE (RMSE, m)
+# instead of the relations error. --rate 10 (default) replays ten times faster than real time: intel.clf
 # (2691 s) takes about 4.5 minutes a seed. --sensor-mount evaluates the path of a mounted
 # sensor (fr079: 0.04 0 0, the frame its relations appear to be in). Every process is
 # stopped by PID when the script ends, however it ends. MRSLAM_BIN=DIR runs the binaries in
@@ -20,13 +22,14 @@ script=$(realpath "$0")
 usage() { sed -n '2,15p' "$script"; }
 [[ $# -ge 1 ]] || { usage >&2; exit 2; }
 log=$1; shift
-rate=10; seeds=10; first=1; relations=""; mount=(); domain=61; out=""; build=1
+rate=10; seeds=10; first=1; relations=""; truth=""; mount=(); domain=61; out=""; build=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --rate) rate="$2"; shift ;;
     --seeds) seeds="$2"; shift ;;
     --first-seed) first="$2"; shift ;;
     --relations) relations="$2"; shift ;;
+    --truth) truth="$2"; shift ;;
     --sensor-mount) mount=(--sensor-mount "$2" "$3" "$4"); shift 3 ;;
     --domain) domain="$2"; shift ;;
     --out) out="$2"; shift ;;
@@ -37,10 +40,16 @@ while [[ $# -gt 0 ]]; do
   shift
 done
 [[ -f "$log" ]] || { echo "live_eval.sh: no log $log" >&2; exit 2; }
-[[ -n "$relations" ]] || relations="${log%.*}.relations"
-[[ -f "$relations" ]] || { echo "live_eval.sh: no relations $relations (--relations)" >&2; exit 2; }
+if [[ -n "$truth" ]]; then
+  [[ -f "$truth" ]] || { echo "live_eval.sh: no truth $truth (--truth)" >&2; exit 2; }
+  truth=$(realpath "$truth")
+else
+  [[ -n "$relations" ]] || relations="${log%.*}.relations"
+  [[ -f "$relations" ]] || { echo "live_eval.sh: no relations $relations (--relations)" >&2; exit 2; }
+  relations=$(realpath "$relations")
+fi
 # Paths as given, from the caller's directory; then to the repository root.
-log=$(realpath "$log"); relations=$(realpath "$relations")
+log=$(realpath "$log")
 [[ -z "$out" ]] || { mkdir -p "$out"; out=$(realpath "$out"); }
 cd "$(dirname "$script")/.."
 [[ "$seeds" =~ ^[1-9][0-9]*$ && "$first" =~ ^[0-9]+$ ]] ||
@@ -62,10 +71,15 @@ pids=()
 cleanup() { for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done; }
 trap cleanup EXIT
 
-# The translational relations error (m) of a trajectory.
+# The translational relations error (m) of a trajectory, or its ATE with --truth.
 relations_error() {
-  "$bin/mrslam" eval --trajectory "$1" --relations "$relations" "${mount[@]}" 2>/dev/null |
-    awk '$1 == "translation_m" { print $2 }'
+  if [[ -n "$truth" ]]; then
+    "$bin/mrslam" eval --trajectory "$1" --truth "$truth" 2>/dev/null |
+      awk '$1 == "ate_rmse_m" { print $2 }'
+  else
+    "$bin/mrslam" eval --trajectory "$1" --relations "$relations" "${mount[@]}" 2>/dev/null |
+      awk '$1 == "translation_m" { print $2 }'
+  fi
 }
 
 # Runs the services over the log with filter seed $1; the best path lands in $2.
@@ -91,7 +105,7 @@ run_services() {
   pids=()
 }
 
-echo "live_eval.sh: $log, relations $relations, services at ${rate}x, seeds $first..$((first + seeds - 1)), outputs in $out"
+echo "live_eval.sh: $log, ${truth:+truth $truth (ATE)}${relations:+relations $relations}, services at ${rate}x, seeds $first..$((first + seeds - 1)), outputs in $out"
 printf '%-6s %-14s %-14s %s\n' seed "services (m)" "offline (m)" "services: inputs late into the hold, lines without their scan"
 live_all=(); offline_all=()
 for ((seed = first; seed < first + seeds; ++seed)); do

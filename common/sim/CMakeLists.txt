@@ -9,6 +9,7 @@ mrslam_add_library(sim
     path_follower.h path_follower.cc
     scenario.h scenario.cc
     simulator.h simulator.cc
+    generated_world.h generated_world.cc
   PROTOS scenario.proto
   DEPS mrslam::config mrslam::geometry mrslam::sensor mrslam::map mrslam::status mrslam::time
     mrslam::check)

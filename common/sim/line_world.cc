@@ -26,6 +26,8 @@ SegmentKind KindFromProto(ObstacleKind kind) {
       return SegmentKind::kPillar;
     case CLUTTER:
       return SegmentKind::kClutter;
+    case GLASS:
+      return SegmentKind::kGlass;
   }
   return SegmentKind::kWall;
 }
@@ -37,10 +39,12 @@ double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
 }  // namespace
 
 bool IsStructure(SegmentKind kind) {
-  return kind == SegmentKind::kWall || kind == SegmentKind::kShelf || kind == SegmentKind::kPillar;
+  return kind == SegmentKind::kWall || kind == SegmentKind::kShelf ||
+         kind == SegmentKind::kPillar || kind == SegmentKind::kGlass;
 }
 
-LineWorld::LineWorld(std::vector<WorldSegment> segments) : segments_(std::move(segments)) {}
+LineWorld::LineWorld(std::vector<WorldSegment> segments, double glass_max_incidence)
+    : segments_(std::move(segments)), glass_min_cos_incidence_(std::cos(glass_max_incidence)) {}
 
 Status LineWorld::FromProto(const WorldProto& proto, LineWorld* world) {
   std::vector<WorldSegment> segments;
@@ -80,7 +84,7 @@ Status LineWorld::FromProto(const WorldProto& proto, LineWorld* world) {
       segments.push_back({corners[k], corners[(k + 1) % 4], KindFromProto(box.kind())});
     }
   }
-  *world = LineWorld(std::move(segments));
+  *world = LineWorld(std::move(segments), proto.glass_max_incidence_deg() * kPi / 180.0);
   return Status::Ok();
 }
 
@@ -115,6 +119,11 @@ std::optional<RayHit> LineWorld::CastRay(const Eigen::Vector2d& origin,
     const double u = Cross(w, direction) / denom;
     if (t <= 0.0 || t > best_t) continue;
     if (u < -kEndPointTolerance || u > 1.0 + kEndPointTolerance) continue;
+    // |sin| of the angle between ray and segment is the cosine of the incidence angle.
+    if (s.kind == SegmentKind::kGlass &&
+        std::abs(denom) / e.norm() < glass_min_cos_incidence_) {
+      continue;
+    }
     best_t = t;
     best = RayHit{t, i};
   }

@@ -16,9 +16,10 @@
 namespace mrslam::sim {
 
 // What a segment belongs to (scenario.proto ObstacleKind).
-enum class SegmentKind { kWall, kDoor, kShelf, kPillar, kClutter };
+enum class SegmentKind { kWall, kDoor, kShelf, kPillar, kClutter, kGlass };
 
-// Static structure goes into the known map; doors and clutter do not.
+// Static structure (walls, shelves, pillars, glass) goes into the known map; doors and
+// clutter do not.
 bool IsStructure(SegmentKind kind);
 
 struct WorldSegment {
@@ -38,7 +39,9 @@ struct RayHit {
 class LineWorld {
  public:
   LineWorld() = default;
-  explicit LineWorld(std::vector<WorldSegment> segments);
+  // `glass_max_incidence` (rad): a ray meets a kGlass segment within this angle of its
+  // normal and is stopped there; further off it passes through.
+  explicit LineWorld(std::vector<WorldSegment> segments, double glass_max_incidence = 0.35);
 
   // Builds the world of a scenario: every polyline piece and the four sides of every box.
   // Fails on a polyline with an odd number of coordinates or fewer than two points, or a
@@ -51,7 +54,7 @@ class LineWorld {
 
   // First segment hit by the ray from `origin` along the unit vector `direction`, at a
   // range in (0, max_range]; nullopt when nothing is hit. A ray grazing a segment end point
-  // counts as a hit; a ray along a segment does not.
+  // counts as a hit; a ray along a segment does not, nor one that meets glass too obliquely.
   std::optional<RayHit> CastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
                                 double max_range) const;
   // A laser's fan of `beams` rays from `world_from_laser`, at bearings angle_min + i *
@@ -67,6 +70,7 @@ class LineWorld {
 
  private:
   std::vector<WorldSegment> segments_;
+  double glass_min_cos_incidence_ = 0.94;  // cos(glass_max_incidence)
 };
 
 // The infinite line through a segment, canonical (PAPER.md conventions).

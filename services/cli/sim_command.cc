@@ -1,9 +1,11 @@
-// `mrslam sim --scenario NAME|FILE --out LOG [--truth GT] [--seed S] [--map-out MAP]`: a
-// simulated wheelchair run (common/sim/) written as a CARMEN log (.clf, .log) or a
-// recording (.rec), by the extension of LOG; the ground truth in trajectory format
-// (`stamp x y theta`, one row per laser scan, same stamps). CARMEN has no gyro message:
-// a CARMEN LOG leaves the simulated gyro out (a .rec keeps it).
+// `mrslam sim --scenario NAME|FILE|generated:N --out LOG [--truth GT] [--seed S]
+// [--map-out MAP] [--scenario-out FILE]`: a simulated wheelchair run (common/sim/) written
+// as a CARMEN log (.clf, .log) or a recording (.rec), by the extension of LOG; the ground
+// truth in trajectory format (`stamp x y theta`, one row per laser scan, same stamps).
+// CARMEN has no gyro message: a CARMEN LOG leaves the simulated gyro out (a .rec keeps it).
+// `generated:N` is world N of the evaluation suite (common/sim/generated_world.h).
 
+#include <google/protobuf/text_format.h>
 #include <sys/stat.h>
 
 #include <cstdlib>
@@ -11,6 +13,7 @@
 #include <iostream>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,7 @@
 #include "common/io/map_file.h"
 #include "common/io/recording.h"
 #include "common/plot/svg_plot.h"
+#include "common/sim/generated_world.h"
 #include "common/sim/scenario.h"
 #include "common/sim/simulator.h"
 #include "services/cli/commands.h"
@@ -36,6 +40,7 @@ struct SimFlags {
   std::string truth;
   std::string map_out;
   std::string svg;
+  std::string scenario_out;
   std::vector<std::string> svg_with;
   uint64_t seed = 1;
   bool dense_truth = false;
@@ -71,7 +76,25 @@ std::string ResolveScenario(const std::string& name, std::vector<std::string>* t
   return "";
 }
 
+constexpr char kGeneratedPrefix[] = "generated:";
+
+std::string FormatNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 Status LoadNamedScenario(const std::string& name, sim::Scenario* scenario) {
+  if (name.rfind(kGeneratedPrefix, 0) == 0) {
+    const std::string number = name.substr(sizeof(kGeneratedPrefix) - 1);
+    if (number.empty() || number.size() > 18 ||
+        number.find_first_not_of("0123456789") != std::string::npos) {
+      return Status::Error("--scenario generated:N takes a whole number N, got \"" + name +
+                           "\"");
+    }
+    Status s = sim::ScenarioFromProto(sim::GenerateScenario(std::stoull(number)), scenario);
+    return s.ok() ? s : Status::Error(name + ": " + s.message());
+  }
   std::vector<std::string> tried;
   const std::string path = ResolveScenario(name, &tried);
   if (path.empty()) {
@@ -125,7 +148,8 @@ Status WriteFloorSvg(const std::string& path, const sim::LineWorld& world,
                                       {sim::SegmentKind::kDoor, "doors", "#c08000", 1.5},
                                       {sim::SegmentKind::kShelf, "shelves", "#2060c0", 1.5},
                                       {sim::SegmentKind::kPillar, "pillars", "#808080", 2.0},
-                                      {sim::SegmentKind::kClutter, "clutter", "#d04040", 1.0}};
+                                      {sim::SegmentKind::kClutter, "clutter", "#d04040", 1.0},
+                                      {sim::SegmentKind::kGlass, "glass", "#40a0d0", 2.0}};
   plot::SvgPlotOptions options;
   options.title = "simulated floor and true paths";
   plot::SvgPlot svg(options);
@@ -167,6 +191,19 @@ int RunSim(const SimFlags& flags) {
     std::cerr << "mrslam sim: " << s.message() << "\n";
     return 1;
   }
+  if (!flags.scenario_out.empty()) {
+    std::string text;
+    if (!google::protobuf::TextFormat::PrintToString(scenario.proto, &text)) {
+      std::cerr << "mrslam sim: cannot print the scenario\n";
+      return 1;
+    }
+    std::ofstream out(flags.scenario_out);
+    out << "# " << scenario.proto.description() << "\n" << text;
+    if (!out) {
+      std::cerr << "mrslam sim: cannot write " << flags.scenario_out << "\n";
+      return 1;
+    }
+  }
   std::mt19937_64 rng(flags.seed);
   sim::SimulationResult run;
   if (Status s = sim::Simulate(scenario, rng, &run); !s.ok()) {
@@ -186,7 +223,10 @@ int RunSim(const SimFlags& flags) {
         "mrslam sim " + source + " (" + scenario.proto.description() + ")",
         "gyro: " + std::to_string(run.gyro.size()) +
             " simulated yaw-rate samples left out (CARMEN has no gyro message; use .rec)",
-        "laser: beams from -90 deg in 0.5 deg steps, no return = 81.91; stamps = sampling time"};
+        "laser: " + std::to_string(scenario.proto.sensors().laser().num_beams()) +
+            " beams from " + FormatNumber(scenario.proto.sensors().laser().angle_min_deg()) +
+            " deg in " + FormatNumber(scenario.proto.sensors().laser().angle_increment_deg()) +
+            " deg steps, no return = 81.91; stamps = sampling time"};
     if (Status s = WriteCarmenLog(flags.out, run.odometry, run.scans, comments, {}, &summary);
         !s.ok()) {
       std::cerr << "mrslam sim: " << s.message() << "\n";
@@ -270,7 +310,8 @@ Command AddSimCommand(CLI::App& tool) {
       "sim", "Simulated wheelchair run (encoders, gyro, SICK LMS200) as a CARMEN log or recording");
   CLI::App* app = command.app;
   app->add_option("--scenario", flags->scenario,
-                  "Scenario file (.pbtxt) or bundled name: loop, lshape")
+                  "Scenario file (.pbtxt), bundled name (loop, lshape) or generated:N, world N "
+                  "of the evaluation suite")
       ->required();
   app->add_option("--out", flags->out, "Output log: .clf or .log (CARMEN, no gyro) or .rec")
       ->required();
@@ -282,6 +323,8 @@ Command AddSimCommand(CLI::App& tool) {
   app->add_option("--map-out", flags->map_out,
                   "Also write the floor's known map (walls, shelves, pillars) as a map file");
   app->add_option("--svg", flags->svg, "Also draw the floor and the true path as SVG");
+  app->add_option("--scenario-out", flags->scenario_out,
+                  "Also write the scenario (world, path, sensors) as Protobuf text");
   app->add_option("--svg-with", flags->svg_with,
                   "More scenarios (same floor) whose true paths the SVG also draws");
   command.run = [flags] { return RunSim(*flags); };

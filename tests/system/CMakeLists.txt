@@ -15,3 +15,8 @@ add_test(NAME fetch_datasets COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fetch_datasets_
   ${MRSLAM_DATASETS_DIR} $<TARGET_FILE:command_line_test>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(fetch_datasets PROPERTIES LABELS "system" TIMEOUT 60 SKIP_RETURN_CODE 77)
+
+# deploy/eval-suite.sh on two generated worlds, offline and through the services.
+add_test(NAME eval_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_suite_test.sh
+  ${PROJECT_BINARY_DIR}/bin 158 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(eval_suite PROPERTIES LABELS "system" TIMEOUT 240)

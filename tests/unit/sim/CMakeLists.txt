@@ -6,3 +6,4 @@ mrslam_add_test(simulator_test SOURCES simulator_test.cc DEPS mrslam::sim)
 mrslam_add_test(sim_logs_test SOURCES sim_logs_test.cc
   DEPS mrslam::sim mrslam::carmen_writer mrslam::carmen mrslam::recording)
 mrslam_add_test(path_follower_test SOURCES path_follower_test.cc DEPS mrslam::sim)
+mrslam_add_test(generated_world_test SOURCES generated_world_test.cc DEPS mrslam::sim)

@@ -141,5 +141,27 @@ TEST_F(LineWorldTest, RejectsABadPolylineAndNamesIt) {
   EXPECT_NE(status.message().find("zero-length"), std::string::npos);
 }
 
+TEST(GlassTest, AGlassWallStopsTheBeamsNearItsNormalAndLetsTheOthersThrough) {
+  WorldProto proto;
+  proto.set_glass_max_incidence_deg(20);
+  Polyline* glass = proto.add_polyline();
+  glass->set_kind(GLASS);
+  for (double v : {-50.0, 2.0, 50.0, 2.0}) glass->add_xy(v);
+  Polyline* wall = proto.add_polyline();
+  for (double v : {-50.0, 5.0, 50.0, 5.0}) wall->add_xy(v);
+  LineWorld world;
+  ASSERT_TRUE(LineWorld::FromProto(proto, &world).ok());
+  const Eigen::Vector2d origin(0, 0);
+  auto range_at = [&](double incidence_deg) {
+    const double a = (90.0 - incidence_deg) * kPi / 180.0;
+    return world.CastRay(origin, Eigen::Vector2d(std::cos(a), std::sin(a)), 30.0)->range;
+  };
+  EXPECT_NEAR(range_at(0), 2.0, kRangeTolerance);
+  EXPECT_NEAR(range_at(19), 2.0 / std::cos(19 * kPi / 180), kRangeTolerance);
+  EXPECT_NEAR(range_at(21), 5.0 / std::cos(21 * kPi / 180), kRangeTolerance);  // through
+  EXPECT_NEAR(range_at(-60), 5.0 / std::cos(60 * kPi / 180), kRangeTolerance);
+  EXPECT_TRUE(IsStructure(SegmentKind::kGlass));  // on the floor's plan, so in the known map
+}
+
 }  // namespace
 }  // namespace mrslam::sim
