@@ -24,8 +24,9 @@
 # --rate X, default 10; DDS domain D, default 63) and adds their figure beside the offline
 # one.
 #
-# It prints one table (per world and log: the mean over the seeds and the worst seed), then
-# the suite's median and worst; --doc FILE also writes the table as Markdown and an SVG
+# It prints one table (per world and log: the mean over the seeds and the worst seed; per
+# world also the odometry alone, dead reckoning, for scale), then the suite's median and
+# worst; --doc FILE also writes the table as Markdown and an SVG
 # figure next to it (FILE with .svg). Outputs land in --out DIR (default a temporary
 # folder). MRSLAM_BIN=DIR runs the binaries in DIR instead of build/bin.
 set -euo pipefail
@@ -112,6 +113,12 @@ run_world() {
     v=$(ate_of "$dir/offline.$seed.txt" "$dir/truth.txt"); values+=("${v:-nan}")
   done
   printf 'world-%s ate offline %s\t%s\n' "$world" "${values[*]}" "$what" >>"$rows"
+  # Dead reckoning on the same run, for scale: what the filter adds to the odometry.
+  "$bin/mrslam" slam --log "$dir/run.rec" --filter odometry --quiet \
+    --trajectory "$dir/odometry.txt" >"$dir/odometry.log" 2>&1 || true
+  local odometry
+  odometry=$(ate_of "$dir/odometry.txt" "$dir/truth.txt")
+  printf 'world-%s ate odometry %s\t%s\n' "$world" "${odometry:-nan}" "$what" >>"$rows"
   if [[ $services -eq 1 ]]; then
     deploy/live_eval.sh "$dir/run.rec" --truth "$dir/truth.txt" --seeds "$seeds" --rate "$rate" \
       --domain "$domain" --out "$dir/live" --no-build >"$dir/live_eval.txt" 2>&1 ||
@@ -146,7 +153,7 @@ run_log() {
 echo "eval-suite.sh: worlds $first_world..$((first_world + worlds - 1)), seeds 1..$seeds (logs 1..$log_seeds), $([[ $services -eq 1 ]] && echo "offline and services at ${rate}x" || echo offline)${overrides[*]:+, ${overrides[*]}}, outputs in $out"
 for ((w = first_world; w < first_world + worlds; ++w)); do
   run_world "$w"
-  tail -n "$((1 + services))" "$rows" | cut -f1
+  tail -n "$((2 + services))" "$rows" | cut -f1
 done
 if [[ $use_logs -eq 1 ]]; then
   run_log intel "Intel Research Lab, Seattle (relations, m)"; tail -n "$((1 + services))" "$rows" | cut -f1
@@ -190,7 +197,7 @@ if [[ -n "$doc" ]]; then
   # The figure: each world'"'"'s mean ATE as a bar (offline), its worst seed as a tick, on a
   # log scale from 1 cm to 10 m; the goals (0.05 m median, 0.5 m worst) as lines.
   awk '$2 == "ate" && $3 == "offline"' "$rows" | awk -F'\t' '
-    function y(v) { if (v < 0.01) v = 0.01; if (v > 10) v = 10; return 20 + (2 - log(v) / log(10)) / 3 * 300 }
+    function y(v) { if (v < 0.01) v = 0.01; if (v > 10) v = 10; return 20 + (1 - log(v) / log(10)) / 3 * 300 }
     {
       split($1, f, " "); n = 0; s = 0; w = 0
       for (i = 4; i in f; ++i) { if (f[i] == "nan") { f[i] = 10 } s += f[i]; n++; if (f[i] > w) w = f[i] }
