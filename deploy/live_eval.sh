@@ -6,12 +6,14 @@
 # each, seed by seed, then the mean, median and worst of both and their ratio.
 #
 #   deploy/live_eval.sh LOG [--rate X] [--seeds N] [--first-seed S] [--relations FILE]
-#                       [--truth FILE] [--sensor-mount X Y YAW] [--domain D] [--out DIR]
-#                       [--no-build]
+#                       [--truth FILE] [--sensor-mount X Y YAW] [--single-rate] [--domain D]
+#                       [--out DIR] [--no-build]
 #
 # LOG is a CARMEN log or a recording; its relations default to LOG with the extension
 # .relations. --truth GT (a simulated run's `stamp x y theta`) gives the ATE (RMSE, m)
-# instead of the relations error. --rate 10 (default) replays ten times faster than real time: intel.clf
+# instead of the relations error. --single-rate runs both as the article's single-rate
+# baseline (the estimator's scheduler.rate_mode SINGLE_RATE, `mrslam slam --rate-mode
+# single`). --rate 10 (default) replays ten times faster than real time: intel.clf
 # (2691 s) takes about 4.5 minutes a seed. --sensor-mount evaluates the path of a mounted
 # sensor (fr079: 0.04 0 0, the frame its relations appear to be in). Every process is
 # stopped by PID when the script ends, however it ends. MRSLAM_BIN=DIR runs the binaries in
@@ -19,10 +21,11 @@
 set -euo pipefail
 script=$(realpath "$0")
 
-usage() { sed -n '2,15p' "$script"; }
+usage() { sed -n '2,22p' "$script"; }
 [[ $# -ge 1 ]] || { usage >&2; exit 2; }
 log=$1; shift
 rate=10; seeds=10; first=1; relations=""; truth=""; mount=(); domain=61; out=""; build=1
+single=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --rate) rate="$2"; shift ;;
@@ -30,6 +33,7 @@ while [[ $# -gt 0 ]]; do
     --first-seed) first="$2"; shift ;;
     --relations) relations="$2"; shift ;;
     --truth) truth="$2"; shift ;;
+    --single-rate) single=1 ;;
     --sensor-mount) mount=(--sensor-mount "$2" "$3" "$4"); shift 3 ;;
     --domain) domain="$2"; shift ;;
     --out) out="$2"; shift ;;
@@ -87,6 +91,7 @@ run_services() {
   local seed=$1 trajectory=$2 logs=$out/logs.$1
   mkdir -p "$logs"
   local common=(--domain "$domain" --set "estimator.fastslam.seed=$seed")
+  [[ $single -eq 0 ]] || common+=(--set "estimator.scheduler.rate_mode=SINGLE_RATE")
   "$bin/mrslam-line-extractor" --config deploy/config/line_extractor.pbtxt --domain "$domain" \
     >"$logs/mrslam-line-extractor.log" 2>&1 &
   pids+=($!); local extractor=$!
@@ -111,6 +116,7 @@ live_all=(); offline_all=()
 for ((seed = first; seed < first + seeds; ++seed)); do
   run_services "$seed" "$out/live.$seed.txt"
   "$bin/mrslam" slam --log "$log" --config deploy/config/fastslam.pbtxt --seed "$seed" --quiet \
+    --rate-mode "$([[ $single -eq 1 ]] && echo single || echo multi)" \
     --trajectory "$out/offline.$seed.txt"
   live=$(relations_error "$out/live.$seed.txt"); live=${live:-nan}
   offline=$(relations_error "$out/offline.$seed.txt"); offline=${offline:-nan}

@@ -3,7 +3,8 @@
 // as a CARMEN log (.clf, .log) or a recording (.rec), by the extension of LOG; the ground
 // truth in trajectory format (`stamp x y theta`, one row per laser scan, same stamps).
 // CARMEN has no gyro message: a CARMEN LOG leaves the simulated gyro out (a .rec keeps it).
-// `generated:N` is world N of the evaluation suite (common/sim/generated_world.h).
+// `generated:N` is world N of the evaluation suite (common/sim/generated_world.h);
+// `--set field=value` overrides a scenario field (sensors.laser.timing.period_s=1.6).
 
 #include <google/protobuf/text_format.h>
 #include <sys/stat.h>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config/options_loader.h"
 #include "common/eval/trajectory.h"
 #include "common/io/carmen_writer.h"
 #include "common/io/map_file.h"
@@ -42,6 +44,7 @@ struct SimFlags {
   std::string svg;
   std::string scenario_out;
   std::vector<std::string> svg_with;
+  std::vector<std::string> overrides;
   uint64_t seed = 1;
   bool dense_truth = false;
 };
@@ -191,6 +194,19 @@ int RunSim(const SimFlags& flags) {
     std::cerr << "mrslam sim: " << s.message() << "\n";
     return 1;
   }
+  if (!flags.overrides.empty()) {
+    sim::ScenarioProto proto = scenario.proto;
+    for (const std::string& assignment : flags.overrides) {
+      if (Status s = ApplyOptionOverride(assignment, &proto); !s.ok()) {
+        std::cerr << "mrslam sim: --set " << assignment << ": " << s.message() << "\n";
+        return 2;
+      }
+    }
+    if (Status s = sim::ScenarioFromProto(proto, &scenario); !s.ok()) {
+      std::cerr << "mrslam sim: " << s.message() << "\n";
+      return 2;
+    }
+  }
   if (!flags.scenario_out.empty()) {
     std::string text;
     if (!google::protobuf::TextFormat::PrintToString(scenario.proto, &text)) {
@@ -323,6 +339,9 @@ Command AddSimCommand(CLI::App& tool) {
   app->add_option("--map-out", flags->map_out,
                   "Also write the floor's known map (walls, shelves, pillars) as a map file");
   app->add_option("--svg", flags->svg, "Also draw the floor and the true path as SVG");
+  app->add_option("--set", flags->overrides,
+                  "Override a scenario field: name=value, e.g. sensors.laser.timing.period_s=1.6 "
+                  "(repeatable)");
   app->add_option("--scenario-out", flags->scenario_out,
                   "Also write the scenario (world, path, sensors) as Protobuf text");
   app->add_option("--svg-with", flags->svg_with,

@@ -48,6 +48,7 @@ enum TestDomain : int {
   kWebViewDomain = 156,  // tests/system/web_view_test.sh (a script: the number is written there)
   kTwoRobotsDomain = 157,
   kEvalSuiteDomain = 158,  // tests/system/eval_suite_test.sh (tests/system/CMakeLists.txt)
+  kMultirateStudyDomain = 159,  // tests/system/multirate_study_test.sh (the same)
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),

@@ -20,3 +20,8 @@ set_tests_properties(fetch_datasets PROPERTIES LABELS "system" TIMEOUT 60 SKIP_R
 add_test(NAME eval_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_suite_test.sh
   ${PROJECT_BINARY_DIR}/bin 158 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(eval_suite PROPERTIES LABELS "system" TIMEOUT 240)
+
+# deploy/multirate-study.sh on one generated world, both modes, offline and through the services.
+add_test(NAME multirate_study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multirate_study_test.sh
+  ${PROJECT_BINARY_DIR}/bin 159 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(multirate_study PROPERTIES LABELS "system" TIMEOUT 240)
