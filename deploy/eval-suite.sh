@@ -68,12 +68,8 @@ done
 cd "$(dirname "$script")/.."
 logs=${logs:-${MRSLAM_DATASETS_DIR:-../shared/datasets}}
 
-if [[ $build -eq 1 ]]; then
-  deploy/install-deps.sh
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-  cmake --build build -j"$(nproc)" --target mrslam mrslam-acquisition mrslam-line-extractor \
-    mrslam-estimator >/dev/null
-fi
+source deploy/eval-common.sh
+[[ $build -eq 0 ]] || build_eval_binaries
 bin=${MRSLAM_BIN:-build/bin}
 [[ -n "$out" ]] || out=$(mktemp -d /tmp/eval_suite.XXXXXX)
 mkdir -p "$out"
@@ -83,9 +79,6 @@ mkdir -p "$out"
 rows=$out/rows.txt
 : >"$rows"
 
-ate_of() {
-  "$bin/mrslam" eval --trajectory "$1" --truth "$2" 2>/dev/null | awk '$1 == "ate_rmse_m" { print $2 }'
-}
 relations_of() {
   "$bin/mrslam" eval --trajectory "$1" --relations "$2" "${@:3}" 2>/dev/null |
     awk '$1 == "translation_m" { print $2 }'

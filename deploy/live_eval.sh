@@ -61,12 +61,8 @@ cd "$(dirname "$script")/.."
 source=carmen
 [[ "$log" == *.rec ]] && source=recording
 
-if [[ $build -eq 1 ]]; then
-  deploy/install-deps.sh
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-  cmake --build build -j"$(nproc)" --target mrslam mrslam-acquisition mrslam-line-extractor \
-    mrslam-estimator >/dev/null
-fi
+source deploy/eval-common.sh
+[[ $build -eq 0 ]] || build_eval_binaries
 bin=${MRSLAM_BIN:-build/bin}  # MRSLAM_BIN: binaries elsewhere (a copy, while build/ changes)
 [[ -n "$out" ]] || out=$(mktemp -d /tmp/live_eval.XXXXXX)
 mkdir -p "$out"
@@ -78,8 +74,7 @@ trap cleanup EXIT
 # The translational relations error (m) of a trajectory, or its ATE with --truth.
 relations_error() {
   if [[ -n "$truth" ]]; then
-    "$bin/mrslam" eval --trajectory "$1" --truth "$truth" 2>/dev/null |
-      awk '$1 == "ate_rmse_m" { print $2 }'
+    ate_of "$1" "$truth"
   else
     "$bin/mrslam" eval --trajectory "$1" --relations "$relations" "${mount[@]}" 2>/dev/null |
       awk '$1 == "translation_m" { print $2 }'

@@ -59,20 +59,13 @@ done
 [[ -z "$doc" ]] || { mkdir -p "$(dirname "$doc")"; doc=$(realpath "$doc"); }
 cd "$(dirname "$script")/.."
 
-if [[ $build -eq 1 ]]; then
-  deploy/install-deps.sh
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-  cmake --build build -j"$(nproc)" --target mrslam mrslam-acquisition mrslam-line-extractor \
-    mrslam-estimator >/dev/null
-fi
+source deploy/eval-common.sh
+[[ $build -eq 0 ]] || build_eval_binaries
 bin=${MRSLAM_BIN:-build/bin}
 [[ -n "$out" ]] || out=$(mktemp -d /tmp/multirate_study.XXXXXX)
 rows=$out/rows.txt
 : >"$rows"
 
-ate_of() {
-  "$bin/mrslam" eval --trajectory "$1" --truth "$2" 2>/dev/null | awk '$1 == "ate_rmse_m" { print $2 }'
-}
 
 echo "multirate-study.sh: worlds $first_world..$((first_world + worlds - 1)), laser periods $periods s, turns $turns, seeds 1..$seeds$([[ $services -eq 1 ]] && echo ", and the services at ${rate}x"), outputs in $out"
 for ((w = first_world; w < first_world + worlds; ++w)); do

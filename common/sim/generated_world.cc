@@ -103,7 +103,7 @@ class CentreLine {
       if (std::abs(arc_[v] - s) > radius) continue;
       const Vec a = Direction((v + points_.size() - 1) % points_.size());
       const Vec b = Direction(v % points_.size());
-      if (a.dot(b) < std::cos(20.0 * kPi / 180.0)) return true;
+      if (a.dot(b) < std::cos(DegToRad(20.0))) return true;
     }
     return false;
   }
@@ -458,7 +458,7 @@ ScenarioProto GenerateScenario(uint64_t seed) {
       box->set_cy(at.y());
       box->set_width(along);
       box->set_depth(depth);
-      box->set_angle_deg(std::atan2(d.y(), d.x()) * 180.0 / kPi);
+      box->set_angle_deg(RadToDeg(std::atan2(d.y(), d.x())));
       ++furniture;
     }
   }

@@ -84,7 +84,7 @@ Status LineWorld::FromProto(const WorldProto& proto, LineWorld* world) {
       segments.push_back({corners[k], corners[(k + 1) % 4], KindFromProto(box.kind())});
     }
   }
-  *world = LineWorld(std::move(segments), proto.glass_max_incidence_deg() * kPi / 180.0);
+  *world = LineWorld(std::move(segments), DegToRad(proto.glass_max_incidence_deg()));
   return Status::Ok();
 }
 

@@ -1,0 +1,16 @@
+# Sourced by the evaluation scripts (live_eval.sh, eval-suite.sh, multirate-study.sh), from
+# the repository root: what they all do the same way.
+
+# Installs the packages and builds the tools and services the evaluations run.
+build_eval_binaries() {
+  deploy/install-deps.sh
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build build -j"$(nproc)" --target mrslam mrslam-acquisition mrslam-line-extractor \
+    mrslam-estimator >/dev/null
+}
+
+# The ATE (RMSE, m) of trajectory $1 against the ground truth $2, empty if none; $bin holds
+# the binaries.
+ate_of() {
+  "$bin/mrslam" eval --trajectory "$1" --truth "$2" 2>/dev/null | awk '$1 == "ate_rmse_m" { print $2 }'
+}
