@@ -7,7 +7,7 @@
 #
 #   deploy/live_eval.sh LOG [--rate X] [--seeds N] [--first-seed S] [--relations FILE]
 #                       [--truth FILE] [--sensor-mount X Y YAW] [--single-rate] [--domain D]
-#                       [--out DIR] [--no-build]
+#                       [--set KEY=VALUE]... [--out DIR] [--no-build]
 #
 # LOG is a CARMEN log or a recording; its relations default to LOG with the extension
 # .relations. --truth GT (a simulated run's `stamp x y theta`) gives the ATE (RMSE, m)
@@ -15,9 +15,11 @@
 # baseline (the estimator's scheduler.rate_mode SINGLE_RATE, `mrslam slam --rate-mode
 # single`). --rate 10 (default) replays ten times faster than real time: intel.clf
 # (2691 s) takes about 4.5 minutes a seed. --sensor-mount evaluates the path of a mounted
-# sensor (fr079: 0.04 0 0, the frame its relations appear to be in). Every process is
-# stopped by PID when the script ends, however it ends. MRSLAM_BIN=DIR runs the binaries in
-# DIR instead of build/bin.
+# sensor (fr079: 0.04 0 0, the frame its relations appear to be in). --set KEY=VALUE
+# overrides a FastSLAM option in both (the estimator's estimator.fastslam.KEY, `mrslam
+# slam --set KEY=VALUE`), so that a candidate setting is measured through the services
+# too. Every process is stopped by PID when the script ends, however it ends.
+# MRSLAM_BIN=DIR runs the binaries in DIR instead of build/bin.
 set -euo pipefail
 script=$(realpath "$0")
 
@@ -25,7 +27,7 @@ usage() { sed -n '2,22p' "$script"; }
 [[ $# -ge 1 ]] || { usage >&2; exit 2; }
 log=$1; shift
 rate=10; seeds=10; first=1; relations=""; truth=""; mount=(); domain=61; out=""; build=1
-single=0
+single=0; overrides=(); offline_overrides=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --rate) rate="$2"; shift ;;
@@ -34,6 +36,7 @@ while [[ $# -gt 0 ]]; do
     --relations) relations="$2"; shift ;;
     --truth) truth="$2"; shift ;;
     --single-rate) single=1 ;;
+    --set) overrides+=(--set "estimator.fastslam.$2"); offline_overrides+=(--set "$2"); shift ;;
     --sensor-mount) mount=(--sensor-mount "$2" "$3" "$4"); shift 3 ;;
     --domain) domain="$2"; shift ;;
     --out) out="$2"; shift ;;
@@ -87,6 +90,7 @@ run_services() {
   mkdir -p "$logs"
   local common=(--domain "$domain" --set "estimator.fastslam.seed=$seed")
   [[ $single -eq 0 ]] || common+=(--set "estimator.scheduler.rate_mode=SINGLE_RATE")
+  common+=("${overrides[@]}")
   "$bin/mrslam-line-extractor" --config deploy/config/line_extractor.pbtxt --domain "$domain" \
     >"$logs/mrslam-line-extractor.log" 2>&1 &
   pids+=($!); local extractor=$!
@@ -112,7 +116,7 @@ for ((seed = first; seed < first + seeds; ++seed)); do
   run_services "$seed" "$out/live.$seed.txt"
   "$bin/mrslam" slam --log "$log" --config deploy/config/fastslam.pbtxt --seed "$seed" --quiet \
     --rate-mode "$([[ $single -eq 1 ]] && echo single || echo multi)" \
-    --trajectory "$out/offline.$seed.txt"
+    "${offline_overrides[@]}" --trajectory "$out/offline.$seed.txt"
   live=$(relations_error "$out/live.$seed.txt"); live=${live:-nan}
   offline=$(relations_error "$out/offline.$seed.txt"); offline=${offline:-nan}
   live_all+=("$live"); offline_all+=("$offline")

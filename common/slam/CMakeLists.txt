@@ -9,9 +9,10 @@ mrslam_add_library(slam
     beam_map_matcher.h beam_map_matcher.cc
     laser_view.h laser_view.cc
     scan_match_odometry.h scan_match_odometry.cc
+    line_noise_estimator.h line_noise_estimator.cc
     fastslam.h fastslam.cc
     mcl.h mcl.cc
-  PROTOS fastslam_options.proto map_match_options.proto
+  PROTOS fastslam_options.proto map_match_options.proto line_noise_options.proto
   DEPS mrslam::geometry mrslam::time mrslam::sensor mrslam::map mrslam::status mrslam::config
     mrslam::motion mrslam::pose Eigen3::Eigen
   PRIVATE_DEPS mrslam::check)

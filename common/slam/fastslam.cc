@@ -41,6 +41,12 @@ std::unique_ptr<FastSlam> FastSlam::Create(const FastSlamOptions& options, const
     *status = s;
     return nullptr;
   }
+  const LineNoiseAdaptation& adaptation = options.line_noise_adaptation();
+  if (adaptation.min_sigma_rho_m() > adaptation.max_sigma_rho_m() ||
+      adaptation.min_sigma_theta_deg() > adaptation.max_sigma_theta_deg()) {
+    *status = Status::Error("line_noise_adaptation: a minimum above its maximum");
+    return nullptr;
+  }
   if (options.filter() == FastSlamOptions::MCL && known_map == nullptr) {
     *status = Status::Error("MCL needs a known map");
     return nullptr;
@@ -53,6 +59,8 @@ FastSlam::FastSlam(const FastSlamOptions& options, const LineMap* known_map)
     : options_(options),
       motion_(options.motion()),
       scan_match_(options.scan_match()),
+      line_noise_(options.line_noise_adaptation(), options.line_sigma_rho_m(),
+                  DegToRad(options.line_sigma_theta_deg()), options.association_gate_chi2()),
       rng_(options.seed()) {
   association_.gate_chi2 = options.association_gate_chi2();
   association_.overlap_margin = options.overlap_margin_m();
@@ -122,32 +130,32 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
     delta_ = motion_.Predict(delta_, v_w, h);
   }
   travelled_ += std::abs(v_w.x()) * dt;
+  odometer_ += std::abs(v_w.x()) * dt;
   turned_ += std::abs(v_w.y()) * dt;
   time_ = to;
 }
 
-std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) const {
-  const double var_rho = options_.line_sigma_rho_m() * options_.line_sigma_rho_m();
-  const double sigma_theta = DegToRad(options_.line_sigma_theta_deg());
-  Eigen::Matrix2d model_noise = Eigen::Matrix2d::Zero();
-  model_noise(0, 0) = var_rho;
-  model_noise(1, 1) = sigma_theta * sigma_theta;
+std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) {
+  const double sigma_rho = line_noise_.sigma_rho();
+  const double sigma_theta = line_noise_.sigma_theta();
+  const double var_rho = sigma_rho * sigma_rho;
+  const double var_theta = sigma_theta * sigma_theta;
   std::vector<LineMeasurement> out;
   out.reserve(lines.lines.size());
+  model_noise_.clear();
   for (const LineFeature& f : lines.lines) {
-    LineMeasurement in_laser;
-    in_laser.line = CanonicalLine(f.rho, f.theta);
-    in_laser.covariance = f.covariance + model_noise;
+    LineMeasurement noise_only;
+    noise_only.line = CanonicalLine(f.rho, f.theta);
+    noise_only.covariance << var_rho, 0.0, 0.0, var_theta;
     if (options_.line_noise_about_midpoint()) {
       // Offset dw and turn da about the segment's midpoint (fastslam_options.proto), moved
       // to the foot point: rho' = rho + dw + t da, theta' = theta + da, for the midpoint at
       // t along the line.
-      const double t = AlongLine(in_laser.line, 0.5 * (f.first_point + f.last_point));
-      const double var_theta = sigma_theta * sigma_theta;
-      Eigen::Matrix2d noise;
-      noise << var_rho + t * t * var_theta, t * var_theta, t * var_theta, var_theta;
-      in_laser.covariance = f.covariance + noise;
+      const double t = AlongLine(noise_only.line, 0.5 * (f.first_point + f.last_point));
+      noise_only.covariance << var_rho + t * t * var_theta, t * var_theta, t * var_theta, var_theta;
     }
+    LineMeasurement in_laser = noise_only;
+    in_laser.covariance = f.covariance + noise_only.covariance;
     in_laser.first_point = f.first_point;
     in_laser.last_point = f.last_point;
     if (!std::isfinite(in_laser.line.rho) || !std::isfinite(in_laser.line.theta) ||
@@ -156,8 +164,23 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) c
     }
     if (in_laser.length() < options_.min_line_length_m()) continue;
     out.push_back(TransformMeasurement(lines.robot_from_laser, in_laser));
+    model_noise_.push_back(TransformMeasurement(lines.robot_from_laser, noise_only).covariance);
   }
   return out;
+}
+
+void FastSlam::CollectInnovations(const LandmarkStore& map, const Eigen::Matrix3d& pose_covariance) {
+  if (!collect_innovations_) return;
+  const double separation = options_.line_noise_adaptation().min_separation_m();
+  for (size_t i = 0; i < associations_.size(); ++i) {
+    const LineAssociation& a = associations_[i];
+    if (a.slot < 0) continue;
+    const LineLandmark& l = map.at(static_cast<uint32_t>(a.slot));
+    if (odometer_ - l.updated_at_m < separation) continue;
+    const Eigen::Matrix2d other = a.landmark_and_noise - model_noise_[i] +
+                                  a.pose_jacobian * pose_covariance * a.pose_jacobian.transpose();
+    line_noise_.Add(a.innovation, other);
+  }
 }
 
 Eigen::Matrix3d FastSlam::PriorCovariance(const Pose2D& pose_at_update) const {
@@ -230,6 +253,7 @@ Pose2D FastSlam::DrawFromLineProposal(const std::vector<LineMeasurement>& measur
   // Associate against the motion prior, or the beams-to-map match when there is one
   // (innovations widened by H_x Sigma H_x^T).
   AssociateLines(measurements, prior, prior_cov, map, candidates_, association_, &associations_);
+  CollectInnovations(map, prior_cov);
   // Proposal (PAPER.md 4, FastSLAM 2.0 with section 2's PoseEst): the line model is
   // linear in the pose, z = z(prior) + H_x (x - prior), so fusing the lines with the
   // motion prior in information form is exact for the given association:
@@ -274,6 +298,8 @@ Pose2D FastSlam::DrawFromLineProposal(const std::vector<LineMeasurement>& measur
           {measurements[i].line, map.at(static_cast<uint32_t>(associations_[i].slot)).line});
     }
     const PosePrior motion_prior{prior, prior_cov};
+    pose_options_.sigma_rho = line_noise_.sigma_rho();
+    pose_options_.sigma_theta = line_noise_.sigma_theta();
     const std::optional<PoseFromLines> fused =
         EstimatePoseFromLines(pairs_.data(), pairs_.size(), &motion_prior, pose_options_);
     if (fused && fused->covariance.allFinite()) {
@@ -305,6 +331,7 @@ Pose2D FastSlam::DrawFromMotion(const std::vector<LineMeasurement>& measurements
   map.Query(pose.translation(), pose.translation(), query_radius, &candidates_);
   AssociateLines(measurements, pose, Eigen::Matrix3d::Zero(), map, candidates_, association_,
                  &associations_);
+  CollectInnovations(map, Eigen::Matrix3d::Zero());
   for (size_t i = 0; i < measurements.size(); ++i) {
     const LineAssociation& a = associations_[i];
     *log_weight += a.slot < 0 ? log_floors[i] : std::max(a.log_likelihood, log_floors[i]);
@@ -329,6 +356,7 @@ void FastSlam::UpdateParticleMap(const std::vector<LineMeasurement>& measurement
     const uint32_t slot = static_cast<uint32_t>(a.slot);
     LineLandmark* landmark = own_map.Mutable(slot);
     UpdateLandmark(measurements[i], pose, landmark);
+    landmark->updated_at_m = odometer_;
     ++landmark->hits;
     landmark->existence_log_odds =
         std::min(options_.max_log_odds(), landmark->existence_log_odds + options_.hit_log_odds());
@@ -363,7 +391,9 @@ void FastSlam::UpdateParticleMap(const std::vector<LineMeasurement>& measurement
     if (a.slot >= 0) continue;
     if (measurements[i].length() < options_.min_new_landmark_length_m()) continue;
     if (a.nearest_mahalanobis2 < options_.new_landmark_exclusion_chi2()) continue;
-    own_map.Add(InitializeLandmark(measurements[i], pose, particle->next_landmark_id++));
+    LineLandmark added = InitializeLandmark(measurements[i], pose, particle->next_landmark_id++);
+    added.updated_at_m = odometer_;
+    own_map.Add(std::move(added));
     ++outcome->added;
   }
 }
@@ -404,6 +434,8 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   if (!initialized_) return result;
   const std::vector<LineMeasurement> measurements = MakeMeasurements(lines);
   result.lines_used = static_cast<int>(measurements.size());
+  result.line_sigma_rho = line_noise_.sigma_rho();
+  result.line_sigma_theta = line_noise_.sigma_theta();
   const bool moved = travelled_ >= options_.min_update_translation_m() ||
                      turned_ >= DegToRad(options_.min_update_rotation_deg());
   if (!first_update_ && !moved) {
@@ -449,9 +481,12 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   const int previous_best = best_;
   outcomes_.resize(particles_.size());
   for (size_t k = 0; k < particles_.size(); ++k) {
+    collect_innovations_ = static_cast<int>(k) == previous_best;
     outcomes_[k] = UpdateParticle(measurements, log_floors, lines, scan, query_radius, offsets,
                                   &particles_[k]);
   }
+  collect_innovations_ = false;
+  line_noise_.EndScan();
   const ParticleOutcome& best_outcome = outcomes_[static_cast<size_t>(previous_best)];
   result.matched = best_outcome.matched;
   result.new_landmarks = best_outcome.added;
@@ -478,6 +513,8 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
     result.resampled = true;
   }
   result.landmarks = BestLandmarkCount();
+  result.line_sigma_rho = line_noise_.sigma_rho();
+  result.line_sigma_theta = line_noise_.sigma_theta();
   return result;
 }
 

@@ -49,6 +49,7 @@
 #include "common/slam/data_association.h"
 #include "common/slam/fastslam_options.pb.h"
 #include "common/slam/landmark_store.h"
+#include "common/slam/line_noise_estimator.h"
 #include "common/slam/path_tree.h"
 #include "common/slam/scan_match_odometry.h"
 #include "common/status/status.h"
@@ -77,6 +78,9 @@ struct UpdateResult {
   int removed_landmarks = 0;  // in the best particle
   uint32_t landmarks = 0;     // in the best particle's map after the update
   bool scan_matched = false;  // the motion prior was refined by scan matching
+  // The line model noise the next scan's lines get (line_noise_adaptation), m and rad.
+  double line_sigma_rho = 0.0;
+  double line_sigma_theta = 0.0;
 };
 
 class FastSlam {
@@ -122,6 +126,9 @@ class FastSlam {
   double particle_log_weight(int i) const { return particles_[i].log_weight; }
   const LandmarkStore& particle_map(int i) const { return *particles_[i].map; }
   const FastSlamOptions& options() const { return options_; }
+  // The line model noise (line_noise_adaptation) the next scan's lines get: m, rad.
+  double line_sigma_rho() const { return line_noise_.sigma_rho(); }
+  double line_sigma_theta() const { return line_noise_.sigma_theta(); }
   // The motion since the last fused scan, in the frame of the pose there, and its
   // covariance.
   const Pose2D& motion_since_update() const { return delta_; }
@@ -157,7 +164,13 @@ class FastSlam {
 
   FastSlam(const FastSlamOptions& options, const LineMap* known_map);
 
-  std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines) const;
+  // The scan's lines in the robot frame with the model noise added; the model noise's own
+  // part of each one's covariance goes to model_noise_ (for line_noise_).
+  std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines);
+  // The previous best particle's matched lines tell line_noise_ how large the model noise
+  // is: their innovation covariance `prior_part` (H_x Sigma H_x^T, zero for a drawn pose)
+  // plus the landmark-and-noise term, less the model noise.
+  void CollectInnovations(const LandmarkStore& map, const Eigen::Matrix3d& pose_covariance);
   // One particle's update: its pose drawn (DrawFromLineProposal or DrawFromMotion), its
   // weight, then its map (UpdateParticleMap) and its path.
   ParticleOutcome UpdateParticle(const std::vector<LineMeasurement>& measurements,
@@ -198,6 +211,9 @@ class FastSlam {
   ScanMatchOdometry scan_match_;
   AssociationOptions association_;
   PoseFromLinesOptions pose_options_;
+  LineNoiseEstimator line_noise_;
+  bool collect_innovations_ = false;  // the particle being updated is the previous best
+  std::vector<Eigen::Matrix2d> model_noise_;  // per measurement, robot frame
   bool slam_ = true;  // false for MCL: the map is fixed
   std::shared_ptr<const LandmarkStore> known_map_;
   uint64_t first_landmark_id_ = 1;  // after the known map's ids
@@ -209,6 +225,7 @@ class FastSlam {
   Eigen::Matrix3d delta_covariance_ = Eigen::Matrix3d::Zero();
   double travelled_ = 0.0;  // m since the last fused scan
   double turned_ = 0.0;     // rad since the last fused scan
+  double odometer_ = 0.0;   // m since the start
   bool first_update_ = true;
   std::vector<StampedOffset> pending_;  // scans since the last fused one
   int best_ = 0;

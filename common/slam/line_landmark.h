@@ -33,6 +33,8 @@ struct LineLandmark {
   uint32_t misses = 0;  // times it should have been seen and was not
   double existence_log_odds = 0.0;
   bool alive = true;
+  // The filter's odometer (m travelled) at the landmark's last update.
+  double updated_at_m = 0.0;
 };
 
 // A measured line in the robot frame with its covariance and segment end points.

@@ -190,7 +190,9 @@ Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimat
   if (!flags.stats_out.empty()) {
     stats = std::fopen(flags.stats_out.c_str(), "w");
     if (stats == nullptr) return Status::Error("cannot write " + flags.stats_out);
-    std::fprintf(stats, "# stamp fused n_eff landmarks lines matched new removed resampled\n");
+    std::fprintf(stats,
+                 "# stamp fused n_eff landmarks lines matched new removed resampled "
+                 "line_sigma_rho_m line_sigma_theta_deg\n");
   }
   estimator->SetUpdateCallback([&](const LineScan& lines, const slam::UpdateResult& result) {
     ++run->scans_done;
@@ -199,10 +201,11 @@ Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimat
       run->paths_met_s.push_back(estimator->filter().SecondsSincePathsMet());
     }
     if (stats) {
-      std::fprintf(stats, "%.6f %d %.2f %u %d %d %d %d %d\n", lines.stamp.seconds(),
+      std::fprintf(stats, "%.6f %d %.2f %u %d %d %d %d %d %.4f %.3f\n", lines.stamp.seconds(),
                    result.fused ? 1 : 0, result.n_eff, result.landmarks, result.lines_used,
                    result.matched, result.new_landmarks, result.removed_landmarks,
-                   result.resampled ? 1 : 0);
+                   result.resampled ? 1 : 0, result.line_sigma_rho,
+                   RadToDeg(result.line_sigma_theta));
     }
   });
   if (flags.online) {
@@ -260,6 +263,10 @@ void PrintSummary(const EstimatorOptions& options, const SlamEstimator& estimato
                  static_cast<unsigned long long>(filter.stats().scan_match.in_view_retries),
                  static_cast<unsigned long long>(filter.stats().scan_match.refusals),
                  static_cast<unsigned long long>(filter.stats().scan_match.odometry_rejections));
+  }
+  if (fastslam.line_noise_adaptation().enabled()) {
+    std::fprintf(stderr, "mrslam slam: line model noise estimated at the end: %.4f m, %.3f deg\n",
+                 filter.line_sigma_rho(), RadToDeg(filter.line_sigma_theta()));
   }
   if (!run.paths_met_s.empty()) {
     std::vector<double> met = run.paths_met_s;
@@ -356,7 +363,8 @@ Command AddSlamCommand(CLI::App& tool) {
   app->add_option("--set", flags->overrides,
                   "Override a FastSlamOptions field: name=value (repeatable)");
   app->add_option("--stats-out", flags->stats_out,
-                  "Per-scan rows: stamp fused n_eff landmarks lines matched new removed resampled");
+                  "Per-scan rows: stamp fused n_eff landmarks lines matched new removed resampled "
+                  "line_sigma_rho_m line_sigma_theta_deg");
   app->add_flag("--quiet", flags->quiet, "No progress line or summary");
   app->add_option("--odometry-input", flags->odometry_input,
                   "EstimatorOptions.odometry_input: velocity: (v, w) through the scheduler's "

@@ -554,6 +554,51 @@ TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
   EXPECT_EQ(slam->BestPath().size(), 21u);
 }
 
+// Drives the room's arc of RevisitingKnownWallsAddsNoLandmarks with the line noise estimated
+// (its walls are straight: the model noise is nothing but what the extractor says) and
+// returns the noise it ends with, rad.
+double LineSigmaThetaAfterTheRoom(FastSlamOptions options) {
+  options.set_min_update_translation_m(0.0);
+  options.set_particles(10);
+  options.mutable_line_noise_adaptation()->set_enabled(true);
+  options.mutable_line_noise_adaptation()->set_memory_lines(10);
+  Status status;
+  auto slam = FastSlam::Create(options, nullptr, &status);
+  EXPECT_TRUE(status.ok()) << status.message();
+  slam->Initialize(Time::FromSeconds(0), Pose2D());
+  Pose2D truth;
+  for (int i = 0; i <= 20; ++i) {
+    if (i > 0) {
+      slam->Predict(Time::FromSeconds(i), Eigen::Vector2d(0.1, 0.02));
+      truth =
+          truth * Pose2D(0.1 * (std::sin(0.02) / 0.02), 0.1 * (1 - std::cos(0.02)) / 0.02, 0.02);
+    }
+    const UpdateResult result = slam->Update(SeeWalls(kRoom, truth, Time::FromSeconds(i)));
+    EXPECT_DOUBLE_EQ(result.line_sigma_theta, slam->line_sigma_theta());
+  }
+  return slam->line_sigma_theta();
+}
+
+TEST_F(FastSlamTest, LineNoiseAdaptationLearnsStraightWallsFromTheLinesThatRevisitThem) {
+  const double start = DegToRad(options_.line_sigma_theta_deg());
+  // Every matched line counts: the noise falls to the floor.
+  options_.mutable_line_noise_adaptation()->set_min_separation_m(0.0);
+  EXPECT_NEAR(LineSigmaThetaAfterTheRoom(options_),
+              DegToRad(options_.line_noise_adaptation().min_sigma_theta_deg()), 1e-12);
+  // Walls seen again after 0.5 m count (each is seen continuously here, so each line
+  // revisits what it saw 0.1 m ago): none counts, and the noise stays where it started.
+  options_.mutable_line_noise_adaptation()->set_min_separation_m(0.5);
+  EXPECT_DOUBLE_EQ(LineSigmaThetaAfterTheRoom(options_), start);
+}
+
+TEST_F(FastSlamTest, RejectsLineNoiseBoundsTheWrongWayRound) {
+  options_.mutable_line_noise_adaptation()->set_min_sigma_rho_m(0.1);
+  options_.mutable_line_noise_adaptation()->set_max_sigma_rho_m(0.05);
+  Status status;
+  EXPECT_EQ(FastSlam::Create(options_, nullptr, &status), nullptr);
+  EXPECT_NE(status.message().find("line_noise_adaptation"), std::string::npos) << status.message();
+}
+
 TEST_F(FastSlamTest, SameSeedGivesTheSameRunAndAnotherSeedDoesNot) {
   auto run = [this](uint64_t seed) {
     options_.set_seed(seed);
