@@ -1,6 +1,7 @@
 #include "common/slam/fastslam.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -183,6 +184,24 @@ void FastSlam::CollectInnovations(const LandmarkStore& map, const Eigen::Matrix3
   }
 }
 
+void FastSlam::NoteLineInformation() {
+  if (!collect_innovations_) return;
+  line_information_.setZero();
+  for (const LineAssociation& a : associations_) {
+    if (a.slot < 0) continue;
+    line_information_ +=
+        a.pose_jacobian.transpose() * a.landmark_and_noise.inverse() * a.pose_jacobian;
+  }
+}
+
+namespace {
+// 1 / sqrt(information), or UpdateResult::kUnconstrained where it is (nearly) none.
+double SigmaOfInformation(double information) {
+  constexpr double kMinInformation = 1.0 / (UpdateResult::kUnconstrained * UpdateResult::kUnconstrained);
+  return information > kMinInformation ? 1.0 / std::sqrt(information) : UpdateResult::kUnconstrained;
+}
+}  // namespace
+
 Eigen::Matrix3d FastSlam::PriorCovariance(const Pose2D& pose_at_update) const {
   // delta_covariance_ is in the frame of the pose at the last update: rotate x, y.
   const double c = std::cos(pose_at_update.theta), s = std::sin(pose_at_update.theta);
@@ -254,6 +273,7 @@ Pose2D FastSlam::DrawFromLineProposal(const std::vector<LineMeasurement>& measur
   // (innovations widened by H_x Sigma H_x^T).
   AssociateLines(measurements, prior, prior_cov, map, candidates_, association_, &associations_);
   CollectInnovations(map, prior_cov);
+  NoteLineInformation();
   // Proposal (PAPER.md 4, FastSLAM 2.0 with section 2's PoseEst): the line model is
   // linear in the pose, z = z(prior) + H_x (x - prior), so fusing the lines with the
   // motion prior in information form is exact for the given association:
@@ -332,6 +352,7 @@ Pose2D FastSlam::DrawFromMotion(const std::vector<LineMeasurement>& measurements
   AssociateLines(measurements, pose, Eigen::Matrix3d::Zero(), map, candidates_, association_,
                  &associations_);
   CollectInnovations(map, Eigen::Matrix3d::Zero());
+  NoteLineInformation();
   for (size_t i = 0; i < measurements.size(); ++i) {
     const LineAssociation& a = associations_[i];
     *log_weight += a.slot < 0 ? log_floors[i] : std::max(a.log_likelihood, log_floors[i]);
@@ -479,6 +500,7 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
       pending_.empty() ? nullptr : std::make_shared<const std::vector<StampedOffset>>(pending_);
   pending_.clear();
   const int previous_best = best_;
+  line_information_.setZero();
   outcomes_.resize(particles_.size());
   for (size_t k = 0; k < particles_.size(); ++k) {
     collect_innovations_ = static_cast<int>(k) == previous_best;
@@ -487,6 +509,9 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   }
   collect_innovations_ = false;
   line_noise_.EndScan();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(line_information_.topLeftCorner<2, 2>());
+  result.line_constraint_xy = SigmaOfInformation(xy.eigenvalues()(0));
+  result.line_constraint_theta = SigmaOfInformation(line_information_(2, 2));
   const ParticleOutcome& best_outcome = outcomes_[static_cast<size_t>(previous_best)];
   result.matched = best_outcome.matched;
   result.new_landmarks = best_outcome.added;

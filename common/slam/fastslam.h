@@ -81,6 +81,13 @@ struct UpdateResult {
   // The line model noise the next scan's lines get (line_noise_adaptation), m and rad.
   double line_sigma_rho = 0.0;
   double line_sigma_theta = 0.0;
+  // How well this scan's matched lines alone pin the best particle's pose: the sigma along
+  // the least constrained direction of the position (m), and of the heading with the
+  // position given (rad), from the lines' information sum H_x^T D^-1 H_x. A corridor's
+  // parallel walls leave its axis free: kUnconstrained there, and with no matched line.
+  static constexpr double kUnconstrained = 1000.0;
+  double line_constraint_xy = kUnconstrained;
+  double line_constraint_theta = kUnconstrained;
 };
 
 class FastSlam {
@@ -171,6 +178,8 @@ class FastSlam {
   // is: their innovation covariance `prior_part` (H_x Sigma H_x^T, zero for a drawn pose)
   // plus the landmark-and-noise term, less the model noise.
   void CollectInnovations(const LandmarkStore& map, const Eigen::Matrix3d& pose_covariance);
+  // The previous best particle's matched lines' information about its pose (line_information_).
+  void NoteLineInformation();
   // One particle's update: its pose drawn (DrawFromLineProposal or DrawFromMotion), its
   // weight, then its map (UpdateParticleMap) and its path.
   ParticleOutcome UpdateParticle(const std::vector<LineMeasurement>& measurements,
@@ -214,6 +223,7 @@ class FastSlam {
   LineNoiseEstimator line_noise_;
   bool collect_innovations_ = false;  // the particle being updated is the previous best
   std::vector<Eigen::Matrix2d> model_noise_;  // per measurement, robot frame
+  Eigen::Matrix3d line_information_ = Eigen::Matrix3d::Zero();  // of this scan, best particle
   bool slam_ = true;  // false for MCL: the map is fixed
   std::shared_ptr<const LandmarkStore> known_map_;
   uint64_t first_landmark_id_ = 1;  // after the known map's ids

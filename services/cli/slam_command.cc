@@ -184,6 +184,11 @@ struct SlamRun {
   eval::Trajectory online;          // --online: the updated poses as published
 };
 
+// A heading constraint in degrees; "unconstrained" stays the same number.
+double ConstraintDeg(double sigma_theta) {
+  return sigma_theta >= slam::UpdateResult::kUnconstrained ? sigma_theta : RadToDeg(sigma_theta);
+}
+
 // Feeds the whole log to the estimator in MergeByStamp's order (the acquisition's).
 Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimator, SlamRun* run) {
   FILE* stats = nullptr;
@@ -192,7 +197,8 @@ Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimat
     if (stats == nullptr) return Status::Error("cannot write " + flags.stats_out);
     std::fprintf(stats,
                  "# stamp fused n_eff landmarks lines matched new removed resampled "
-                 "line_sigma_rho_m line_sigma_theta_deg\n");
+                 "line_sigma_rho_m line_sigma_theta_deg line_constraint_xy_m "
+                 "line_constraint_theta_deg\n");
   }
   estimator->SetUpdateCallback([&](const LineScan& lines, const slam::UpdateResult& result) {
     ++run->scans_done;
@@ -201,11 +207,12 @@ Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimat
       run->paths_met_s.push_back(estimator->filter().SecondsSincePathsMet());
     }
     if (stats) {
-      std::fprintf(stats, "%.6f %d %.2f %u %d %d %d %d %d %.4f %.3f\n", lines.stamp.seconds(),
-                   result.fused ? 1 : 0, result.n_eff, result.landmarks, result.lines_used,
-                   result.matched, result.new_landmarks, result.removed_landmarks,
-                   result.resampled ? 1 : 0, result.line_sigma_rho,
-                   RadToDeg(result.line_sigma_theta));
+      std::fprintf(stats, "%.6f %d %.2f %u %d %d %d %d %d %.4f %.3f %.4f %.3f\n",
+                   lines.stamp.seconds(), result.fused ? 1 : 0, result.n_eff, result.landmarks,
+                   result.lines_used, result.matched, result.new_landmarks,
+                   result.removed_landmarks, result.resampled ? 1 : 0, result.line_sigma_rho,
+                   RadToDeg(result.line_sigma_theta), result.line_constraint_xy,
+                   ConstraintDeg(result.line_constraint_theta));
     }
   });
   if (flags.online) {
@@ -364,7 +371,8 @@ Command AddSlamCommand(CLI::App& tool) {
                   "Override a FastSlamOptions field: name=value (repeatable)");
   app->add_option("--stats-out", flags->stats_out,
                   "Per-scan rows: stamp fused n_eff landmarks lines matched new removed resampled "
-                  "line_sigma_rho_m line_sigma_theta_deg");
+                  "line_sigma_rho_m line_sigma_theta_deg line_constraint_xy_m "
+                  "line_constraint_theta_deg");
   app->add_flag("--quiet", flags->quiet, "No progress line or summary");
   app->add_option("--odometry-input", flags->odometry_input,
                   "EstimatorOptions.odometry_input: velocity: (v, w) through the scheduler's "

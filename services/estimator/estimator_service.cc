@@ -463,6 +463,11 @@ void EstimatorService::OnPose(const PoseEstimate& pose) {
 
 void EstimatorService::OnUpdate(const LineScan& /*scan*/, const slam::UpdateResult& result) {
   ++updates_;
+  if (result.fused) {
+    ++fused_updates_;
+    last_fused_ = result;
+    if (result.line_constraint_xy > options_.line_poor_sigma_m()) ++line_poor_updates_;
+  }
   if (mcl_ || !result.fused || updates_ % options_.map_update_every() != 0) return;
   LineMap map = estimator_->filter().BestMap();
   map.version = ++map_version_;
@@ -517,6 +522,14 @@ void EstimatorService::PublishHealth(bool force) {
         {"scan_match_in_view_retries",
          static_cast<double>(estimator_->filter().stats().scan_match.in_view_retries)},
         {"map_matches", static_cast<double>(estimator_->filter().stats().map_matches)},
+        {"line_constraint_xy_m", last_fused_.line_constraint_xy},
+        {"line_constraint_theta_deg",
+         last_fused_.line_constraint_theta >= slam::UpdateResult::kUnconstrained
+             ? last_fused_.line_constraint_theta
+             : RadToDeg(last_fused_.line_constraint_theta)},
+        {"line_poor_updates", static_cast<double>(line_poor_updates_)},
+        {"line_sigma_rho_m", estimator_->filter().line_sigma_rho()},
+        {"line_sigma_theta_deg", RadToDeg(estimator_->filter().line_sigma_theta())},
         {"map_match_refusals",
          static_cast<double>(estimator_->filter().stats().map_match_refusals)},
         {"lines_with_scan", static_cast<double>(estimator_->join_stats().with_scan)},
@@ -604,10 +617,12 @@ void EstimatorService::Run() {
     spdlog::info(
         "published {} poses and map version {}; {} line scans fused with their raw "
         "scan, {} without ({} waited for it); inputs_late_held {}, late {}; lost "
-        "(seq gaps) odometry {}, gyro {}, scan {}, lines {}",
+        "(seq gaps) odometry {}, gyro {}, scan {}, lines {}; line_poor_updates {} of {} "
+        "fused (position free by more than {} m from the lines alone)",
         poses_published_, map_version_, join.with_scan, join.without_scan, join.waited,
         LateHeldInputs(estimator_->scheduler().stats()), late, monitor_.lost(kOdometry),
-        monitor_.lost(kGyro), monitor_.lost(kScan), monitor_.lost(kLines));
+        monitor_.lost(kGyro), monitor_.lost(kScan), monitor_.lost(kLines), line_poor_updates_,
+        fused_updates_, options_.line_poor_sigma_m());
   }
   HealthReport report;
   report.state = ServiceState::kStopping;

@@ -145,6 +145,9 @@ class EstimatorService {
   uint64_t held_poses_ = 0;  // since the estimate last moved
   uint64_t held_poses_total_ = 0;
   uint64_t updates_ = 0;
+  slam::UpdateResult last_fused_;    // the last fused scan's, for the health
+  uint64_t line_poor_updates_ = 0;
+  uint64_t fused_updates_ = 0;  // fused scans that left the position free (line_poor_sigma_m)
   uint64_t map_version_ = 0;
   std::vector<mrslam_Landmark> landmark_storage_;
   // Checkpoint and resume (common/estimator/estimator_resume.h).

@@ -504,6 +504,31 @@ TEST_F(FastSlamTest, CorridorProposalKeepsThePriorAlongTheCorridor) {
   EXPECT_NEAR(mean_x, 1.0, 0.05);
 }
 
+TEST_F(FastSlamTest, UpdateSaysHowWellTheLinesPinThePose) {
+  // A room's four walls pin the position to centimetres; a corridor's two leave its axis
+  // free, whatever they do across it and for the heading.
+  auto room = MapTheRoom(FastSlamOptions::FASTSLAM2, 5);
+  room->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.0, 0.0));
+  const UpdateResult in_room = room->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(1)));
+  ASSERT_GE(in_room.matched, 4);
+  // Two walls per axis, each with the line noise (0.05 m) twice (line and young landmark).
+  EXPECT_LT(in_room.line_constraint_xy, 0.06);
+  EXPECT_LT(in_room.line_constraint_theta, DegToRad(2.5));
+
+  options_.set_min_update_translation_m(0.0);
+  auto corridor = Make(FastSlamOptions::FASTSLAM2, 5);
+  corridor->Initialize(Time::FromSeconds(0), Pose2D());
+  corridor->Update(SeeWalls(kCorridor, Pose2D(), Time::FromSeconds(0)));
+  corridor->Predict(Time::FromSeconds(1), Eigen::Vector2d(0.0, 0.0));
+  const UpdateResult in_corridor =
+      corridor->Update(SeeWalls(kCorridor, Pose2D(), Time::FromSeconds(1)));
+  ASSERT_EQ(in_corridor.matched, 2);
+  EXPECT_EQ(in_corridor.line_constraint_xy, UpdateResult::kUnconstrained);
+  EXPECT_LT(in_corridor.line_constraint_theta, DegToRad(2.5));
+  // The first scan matched nothing: nothing constrained.
+  EXPECT_EQ(UpdateResult().line_constraint_xy, UpdateResult::kUnconstrained);
+}
+
 TEST_F(FastSlamTest, LineNoiseAboutTheMidpointCarriesTheLeverArm) {
   // One wall off to the side: y = 2 from x = 3 to x = 7. Its foot point is (0, 2), its
   // midpoint (5, 2), 5 m along the line's direction (-1, 0) the other way: t = -5.
