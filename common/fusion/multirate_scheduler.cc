@@ -37,7 +37,8 @@ MultirateScheduler::MultirateScheduler(const SchedulerOptions& options, Multirat
       single_rate_(options.rate_mode() == SchedulerOptions::SINGLE_RATE),
       period_(Duration::Seconds(options.prediction_period_s())),
       max_lag_(Duration::Seconds(options.max_lag_s())),
-      unheard_grace_(Duration::Seconds(options.unheard_stream_grace_s())) {}
+      unheard_grace_(Duration::Seconds(options.unheard_stream_grace_s())),
+      unheard_measurement_grace_(Duration::Seconds(options.unheard_measurement_grace_s())) {}
 
 std::optional<int> MultirateScheduler::AddInputStream(const std::string& name, int dimension,
                                                       Status* status, const HoldOptions* hold) {
@@ -252,7 +253,8 @@ bool MultirateScheduler::Released(Time t, int stream) const {
     const std::optional<Time>& last = stats_.streams[id].last_stamp;
     if (!last) {
       // Not heard from since the start: waited on only during the grace period.
-      if (first_seen_ && newest_seen_ && *newest_seen_ - *first_seen_ > unheard_grace_) continue;
+      const Duration grace = streams_[id].is_input ? unheard_grace_ : unheard_measurement_grace_;
+      if (first_seen_ && newest_seen_ && *newest_seen_ - *first_seen_ > grace) continue;
       return false;
     }
     if (*last > t) continue;

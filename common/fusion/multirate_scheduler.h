@@ -18,7 +18,8 @@
 // than its stamp + max_lag has been seen, or, with streams_in_order, every other stream
 // has delivered a sample after it in key order (its own stream is in order, so it never
 // waits for its own next sample; a stream not heard from at all is waited on only for
-// unheard_stream_grace_s after the first sample). Given the same samples, the calls on the filter
+// unheard_stream_grace_s after the first sample, unheard_measurement_grace_s for a
+// measurement stream). Given the same samples, the calls on the filter
 // are the same whatever the arrival interleaving, as long as no sample arrives after its stamp was
 // released (within the lag window).
 //
@@ -174,6 +175,7 @@ class MultirateScheduler {
   Duration period_;
   Duration max_lag_;
   Duration unheard_grace_;
+  Duration unheard_measurement_grace_;
   std::vector<Stream> streams_;
   std::vector<Hold> holds_;  // by input index
   std::vector<HeldInput> held_;

@@ -386,6 +386,31 @@ TEST_F(MultirateSchedulerTest, AStreamNeverHeardFromIsNotWaitedOnAfterTheGrace) 
   EXPECT_EQ(*scheduler_->filter_time(), Ms(800));
 }
 
+TEST_F(MultirateSchedulerTest, ASlowLasersFirstScanIsWaitedForLongerThanAnInput) {
+  // A 1.6 s laser: its first lines come after the inputs' grace of 1 s. They are waited
+  // for (the measurements' grace), so the scan at 1.2 s is fused, not dropped as late.
+  options_.set_max_lag_s(100.0);
+  options_.set_streams_in_order(true);
+  options_.set_unheard_stream_grace_s(1.0);
+  options_.set_measurement_release(SchedulerOptions::ON_ARRIVAL);
+  Make(options_);
+  for (int k = 0; k <= 15; ++k) {
+    ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(100 * k), k, Eigen::Vector2d(1.0, 0.0)).ok());
+  }
+  EXPECT_FALSE(scheduler_->filter_time().has_value());
+  ASSERT_TRUE(scheduler_->AddMeasurement(lines_, Scan(Ms(1200), 1)).ok());
+  EXPECT_EQ(scheduler_->stats().updates, 1u);
+  EXPECT_EQ(*scheduler_->filter_time(), Ms(1200));
+  // With the inputs' grace for every stream, the odometry had gone past it.
+  options_.set_unheard_measurement_grace_s(1.0);
+  Make(options_);
+  for (int k = 0; k <= 15; ++k) {
+    ASSERT_TRUE(scheduler_->AddInput(odometry_, Ms(100 * k), k, Eigen::Vector2d(1.0, 0.0)).ok());
+  }
+  EXPECT_FALSE(scheduler_->AddMeasurement(lines_, Scan(Ms(1200), 1)).ok());
+  EXPECT_EQ(scheduler_->stats().updates, 0u);
+}
+
 TEST_F(MultirateSchedulerTest, OnArrivalFusesAScanAtOnceThroughTheHolds) {
   options_.set_max_lag_s(0.5);
   options_.set_prediction_period_s(1.0);
