@@ -26,9 +26,9 @@ namespace mrslam::slam {
 // show only the noise that changes from scan to scan, not the part that changes with the
 // viewpoint (which piece of a bent wall is seen, where the extractor cuts it). That part
 // is what real buildings have: on intel.clf, every matched line gives about 0.5 deg and
-// breaks the run, lines matched to a wall first seen again after 1 m of travel give 2
-// deg, the value tuned by hand (FastSlam's min_separation_m chooses, docs/results/
-// eval-suite.md).
+// breaks the run, while lines matched to a wall first seen again after 1 m of travel keep
+// it near 2 deg, the value tuned by hand (min_separation_m chooses;
+// docs/results/line-noise.md).
 //
 // Pure: the caller hands it innovations and asks for the noise; it decides nothing else.
 class LineNoiseEstimator {
