@@ -165,13 +165,15 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) {
     }
     if (in_laser.length() < options_.min_line_length_m()) continue;
     out.push_back(TransformMeasurement(lines.robot_from_laser, in_laser));
-    model_noise_.push_back(TransformMeasurement(lines.robot_from_laser, noise_only).covariance);
+    if (options_.line_noise_adaptation().enabled()) {  // only CollectInnovations reads it
+      model_noise_.push_back(TransformMeasurement(lines.robot_from_laser, noise_only).covariance);
+    }
   }
   return out;
 }
 
 void FastSlam::CollectInnovations(const LandmarkStore& map, const Eigen::Matrix3d& pose_covariance) {
-  if (!collect_innovations_) return;
+  if (!collect_innovations_ || !options_.line_noise_adaptation().enabled()) return;
   const double separation = options_.line_noise_adaptation().min_separation_m();
   for (size_t i = 0; i < associations_.size(); ++i) {
     const LineAssociation& a = associations_[i];

@@ -38,6 +38,7 @@
 #include <random>
 #include <vector>
 
+#include "common/geometry/angle.h"
 #include "common/geometry/pose2d.h"
 #include "common/map/line_map.h"
 #include "common/motion/diff_drive_model.h"
@@ -88,6 +89,11 @@ struct UpdateResult {
   static constexpr double kUnconstrained = 1000.0;
   double line_constraint_xy = kUnconstrained;
   double line_constraint_theta = kUnconstrained;
+  // line_constraint_theta in degrees, kUnconstrained staying the same number.
+  double line_constraint_theta_deg() const {
+    return line_constraint_theta >= kUnconstrained ? kUnconstrained
+                                                   : RadToDeg(line_constraint_theta);
+  }
 };
 
 class FastSlam {

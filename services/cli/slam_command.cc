@@ -184,11 +184,6 @@ struct SlamRun {
   eval::Trajectory online;          // --online: the updated poses as published
 };
 
-// A heading constraint in degrees; "unconstrained" stays the same number.
-double ConstraintDeg(double sigma_theta) {
-  return sigma_theta >= slam::UpdateResult::kUnconstrained ? sigma_theta : RadToDeg(sigma_theta);
-}
-
 // Feeds the whole log to the estimator in MergeByStamp's order (the acquisition's).
 Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimator, SlamRun* run) {
   FILE* stats = nullptr;
@@ -212,7 +207,7 @@ Status Feed(const SensorLog& log, const SlamFlags& flags, SlamEstimator* estimat
                    result.lines_used, result.matched, result.new_landmarks,
                    result.removed_landmarks, result.resampled ? 1 : 0, result.line_sigma_rho,
                    RadToDeg(result.line_sigma_theta), result.line_constraint_xy,
-                   ConstraintDeg(result.line_constraint_theta));
+                   result.line_constraint_theta_deg());
     }
   });
   if (flags.online) {

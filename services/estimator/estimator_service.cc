@@ -523,10 +523,7 @@ void EstimatorService::PublishHealth(bool force) {
          static_cast<double>(estimator_->filter().stats().scan_match.in_view_retries)},
         {"map_matches", static_cast<double>(estimator_->filter().stats().map_matches)},
         {"line_constraint_xy_m", last_fused_.line_constraint_xy},
-        {"line_constraint_theta_deg",
-         last_fused_.line_constraint_theta >= slam::UpdateResult::kUnconstrained
-             ? last_fused_.line_constraint_theta
-             : RadToDeg(last_fused_.line_constraint_theta)},
+        {"line_constraint_theta_deg", last_fused_.line_constraint_theta_deg()},
         {"line_poor_updates", static_cast<double>(line_poor_updates_)},
         {"line_sigma_rho_m", estimator_->filter().line_sigma_rho()},
         {"line_sigma_theta_deg", RadToDeg(estimator_->filter().line_sigma_theta())},

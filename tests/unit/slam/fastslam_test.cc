@@ -558,10 +558,11 @@ TEST_F(FastSlamTest, LineNoiseAboutTheMidpointCarriesTheLeverArm) {
   }
 }
 
-TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
-  options_.set_min_update_translation_m(0.0);
-  auto slam = Make(FastSlamOptions::FASTSLAM2, 20);
-  slam->Initialize(Time::FromSeconds(0), Pose2D());
+// Twenty steps of 1 s, each 0.1 m along an arc turning 0.02 rad, through kRoom from the
+// origin (where the filter must have been initialized), the walls seen at the start and
+// after every step; check(result) for each update. Returns the final true pose.
+template <typename Check>
+Pose2D DriveAnArcThroughTheRoom(FastSlam* slam, Check check) {
   Pose2D truth;
   for (int i = 0; i <= 20; ++i) {
     if (i > 0) {
@@ -569,9 +570,17 @@ TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
       truth =
           truth * Pose2D(0.1 * (std::sin(0.02) / 0.02), 0.1 * (1 - std::cos(0.02)) / 0.02, 0.02);
     }
-    const UpdateResult result = slam->Update(SeeWalls(kRoom, truth, Time::FromSeconds(i)));
-    EXPECT_TRUE(result.fused);
+    check(slam->Update(SeeWalls(kRoom, truth, Time::FromSeconds(i))));
   }
+  return truth;
+}
+
+TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
+  options_.set_min_update_translation_m(0.0);
+  auto slam = Make(FastSlamOptions::FASTSLAM2, 20);
+  slam->Initialize(Time::FromSeconds(0), Pose2D());
+  const Pose2D truth =
+      DriveAnArcThroughTheRoom(slam.get(), [](const UpdateResult& r) { EXPECT_TRUE(r.fused); });
   EXPECT_EQ(slam->BestLandmarkCount(), 4u);
   const PoseEstimate estimate = slam->Estimate();
   EXPECT_NEAR(estimate.map_from_robot.x, truth.x, 0.05);
@@ -579,9 +588,8 @@ TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
   EXPECT_EQ(slam->BestPath().size(), 21u);
 }
 
-// Drives the room's arc of RevisitingKnownWallsAddsNoLandmarks with the line noise estimated
-// (its walls are straight: the model noise is nothing but what the extractor says) and
-// returns the noise it ends with, rad.
+// DriveAnArcThroughTheRoom with the line noise estimated (the room's walls are straight:
+// the model noise is nothing but what the extractor says); the noise it ends with, rad.
 double LineSigmaThetaAfterTheRoom(FastSlamOptions options) {
   options.set_min_update_translation_m(0.0);
   options.set_particles(10);
@@ -591,16 +599,10 @@ double LineSigmaThetaAfterTheRoom(FastSlamOptions options) {
   auto slam = FastSlam::Create(options, nullptr, &status);
   EXPECT_TRUE(status.ok()) << status.message();
   slam->Initialize(Time::FromSeconds(0), Pose2D());
-  Pose2D truth;
-  for (int i = 0; i <= 20; ++i) {
-    if (i > 0) {
-      slam->Predict(Time::FromSeconds(i), Eigen::Vector2d(0.1, 0.02));
-      truth =
-          truth * Pose2D(0.1 * (std::sin(0.02) / 0.02), 0.1 * (1 - std::cos(0.02)) / 0.02, 0.02);
-    }
-    const UpdateResult result = slam->Update(SeeWalls(kRoom, truth, Time::FromSeconds(i)));
-    EXPECT_DOUBLE_EQ(result.line_sigma_theta, slam->line_sigma_theta());
-  }
+  FastSlam* filter = slam.get();
+  DriveAnArcThroughTheRoom(filter, [filter](const UpdateResult& r) {
+    EXPECT_DOUBLE_EQ(r.line_sigma_theta, filter->line_sigma_theta());
+  });
   return slam->line_sigma_theta();
 }
 
