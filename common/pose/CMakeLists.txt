@@ -4,5 +4,6 @@ mrslam_add_library(pose
     pose_from_lines.h pose_from_lines.cc
     araujo_pose.h araujo_pose.cc
     scan_matcher.h scan_matcher.cc
+    scan_submap.h scan_submap.cc
   PROTOS scan_match_options.proto
   DEPS mrslam::geometry mrslam::sensor mrslam::config Eigen3::Eigen)

@@ -45,31 +45,49 @@ Eigen::Vector2d NormalAt(const std::vector<Eigen::Vector2d>& points, int i, doub
   return eigen.eigenvectors().col(0).normalized();
 }
 
-// Index of the reference point nearest to `p` (reference robot frame) among those with a
-// normal, within the bearing window around p's projection; -1 if none. `in_view`, if not
-// null: whether p lies within the reference scanner's field of view.
-int NearestReference(const ScanPoints& reference, const Pose2D& laser_from_robot, int window,
-                     const Eigen::Vector2d& p, double* distance2, bool* in_view) {
-  const Eigen::Vector2d in_laser = laser_from_robot * p;
-  const double bearing = std::atan2(in_laser.y(), in_laser.x());
-  if (in_view != nullptr) *in_view = reference.InView(bearing);
-  const int n = static_cast<int>(reference.bearings.size());
-  const int center = static_cast<int>(
-      std::lower_bound(reference.bearings.begin(), reference.bearings.end(), bearing) -
-      reference.bearings.begin());
-  int best = -1;
-  double best_d2 = 0.0;
-  for (int j = std::max(0, center - window); j < std::min(n, center + window + 1); ++j) {
-    if (reference.normals[j].isZero()) continue;
-    const double d2 = (reference.points[j] - p).squaredNorm();
-    if (best < 0 || d2 < best_d2) {
-      best = j;
-      best_d2 = d2;
-    }
+// One scan as the reference: its points are in beam order, so the nearest one is searched
+// within a window of bearings around q's projection into its laser (the window is set by
+// ScanMatchOptions.search_window_deg; `radius` is not needed).
+class ScanReference : public MatchReference {
+ public:
+  ScanReference(const ScanPoints& scan, const ScanMatchOptions& options)
+      : scan_(scan), laser_from_robot_(scan.robot_from_laser.inverse()) {
+    const double increment =
+        std::abs(scan.angle_increment) > 1e-6 ? std::abs(scan.angle_increment) : DegToRad(1.0);
+    window_ = std::max(
+        1, static_cast<int>(std::ceil(DegToRad(options.search_window_deg()) / increment)));
   }
-  *distance2 = best_d2;
-  return best;
-}
+  bool empty() const override { return scan_.points.empty(); }
+  const Eigen::Vector2d& point(int j) const override { return scan_.points[j]; }
+  const Eigen::Vector2d& normal(int j) const override { return scan_.normals[j]; }
+  int Nearest(const Eigen::Vector2d& q, double /*radius*/, double* distance2,
+              bool* in_view) const override {
+    const Eigen::Vector2d in_laser = laser_from_robot_ * q;
+    const double bearing = std::atan2(in_laser.y(), in_laser.x());
+    if (in_view != nullptr) *in_view = scan_.InView(bearing);
+    const int n = static_cast<int>(scan_.bearings.size());
+    const int center = static_cast<int>(
+        std::lower_bound(scan_.bearings.begin(), scan_.bearings.end(), bearing) -
+        scan_.bearings.begin());
+    int best = -1;
+    double best_d2 = 0.0;
+    for (int j = std::max(0, center - window_); j < std::min(n, center + window_ + 1); ++j) {
+      if (scan_.normals[j].isZero()) continue;
+      const double d2 = (scan_.points[j] - q).squaredNorm();
+      if (best < 0 || d2 < best_d2) {
+        best = j;
+        best_d2 = d2;
+      }
+    }
+    *distance2 = best_d2;
+    return best;
+  }
+
+ private:
+  const ScanPoints& scan_;
+  Pose2D laser_from_robot_;
+  int window_ = 1;
+};
 
 }  // namespace
 
@@ -117,7 +135,16 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
                                     const ScanPoints& current, const Pose2D& prior_mean,
                                     const Eigen::Matrix3d& prior_covariance,
                                     const ScanMatchOptions& options) {
-  if (reference.points.empty() || current.points.empty()) return std::nullopt;
+  return MatchToReference(ScanReference(reference, options), reference_from_base, current,
+                          prior_mean, prior_covariance, options);
+}
+
+std::optional<ScanMatch> MatchToReference(const MatchReference& reference,
+                                          const Pose2D& reference_from_base,
+                                          const ScanPoints& current, const Pose2D& prior_mean,
+                                          const Eigen::Matrix3d& prior_covariance,
+                                          const ScanMatchOptions& options, const Pose2D* start) {
+  if (reference.empty() || current.points.empty()) return std::nullopt;
   const Eigen::Matrix3d prior_info_full = prior_covariance.inverse();
   if (!prior_info_full.allFinite()) return std::nullopt;
   // With floors, the beams are matched under a prior weakened a hundredfold (it only keeps
@@ -126,12 +153,6 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
   constexpr double kWeakening = 100.0;
   const Eigen::Matrix3d weakened_prior_info = prior_info_full / kWeakening;
   const Eigen::Matrix3d& prior_info = floored ? weakened_prior_info : prior_info_full;
-  const Pose2D laser_from_robot = reference.robot_from_laser.inverse();
-  const double increment = std::abs(reference.angle_increment) > 1e-6
-                               ? std::abs(reference.angle_increment)
-                               : DegToRad(1.0);
-  const int window =
-      std::max(1, static_cast<int>(std::ceil(DegToRad(options.search_window_deg()) / increment)));
   const double inv_var = 1.0 / (options.point_sigma_m() * options.point_sigma_m());
   const int stride = options.current_stride();
   const double cb = std::cos(reference_from_base.theta), sb = std::sin(reference_from_base.theta);
@@ -162,15 +183,14 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
         const Eigen::Vector2d q = reference_from_current * p;
         double d2 = 0.0;
         bool in_view = true;  // asked in the retry only
-        const int j = NearestReference(reference, laser_from_robot, window, q, &d2,
-                                       view_only ? &in_view : nullptr);
+        const int j = reference.Nearest(q, limit, &d2, view_only ? &in_view : nullptr);
         // In the retry, a point the reference scan could not have seen (the robot turned
         // it into view) is neither paired nor counted against the match.
         if (view_only && !in_view) continue;
         ++usable;
         if (j < 0 || d2 > limit * limit) continue;
-        const Eigen::Vector2d& n = reference.normals[j];
-        const double r = n.dot(q - reference.points[j]);
+        const Eigen::Vector2d& n = reference.normal(j);
+        const double r = n.dot(q - reference.point(j));
         // r = n^T (A (R(theta) p + t) - q_j) for A = reference_from_base: the derivatives
         // take the normal into the base frame.
         const Eigen::Vector2d nb(cb * n.x() + sb * n.y(), -sb * n.x() + cb * n.y());
@@ -196,11 +216,12 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
     return match.inliers < options.min_inliers() ||
            match.inliers < options.min_inlier_fraction() * match.usable;
   };
-  Eigen::Vector3d x = prior_mean.vector();
+  const Eigen::Vector3d x0 = start != nullptr ? start->vector() : prior_mean.vector();
+  Eigen::Vector3d x = x0;
   bool matched = iterate(prior_info, &x) && !too_few();
   if (!matched && options.retry_refused_in_view()) {
     view_only = true;
-    x = prior_mean.vector();
+    x = x0;
     matched = iterate(prior_info, &x) && !too_few();
     match.retried_in_view = matched;
   }

@@ -58,6 +58,22 @@ struct ScanMatch {
   bool retried_in_view = false;
 };
 
+// What a scan is matched against: points with unit normals in one frame (zero normals are
+// never paired), and the search for the nearest of them. One scan (MatchScans) or several
+// merged into a local submap (common/pose/scan_submap.h).
+class MatchReference {
+ public:
+  virtual ~MatchReference() = default;
+  virtual bool empty() const = 0;
+  virtual const Eigen::Vector2d& point(int j) const = 0;
+  virtual const Eigen::Vector2d& normal(int j) const = 0;
+  // The point with a normal nearest to `q` (reference frame), -1 if none; one farther than
+  // `radius` may be returned or not. `in_view`, if not null: whether a scanner of the
+  // reference could have seen q (the in-view retry leaves out the points it could not).
+  virtual int Nearest(const Eigen::Vector2d& q, double radius, double* distance2,
+                      bool* in_view) const = 0;
+};
+
 // Matches `current` against `reference`, for the pose base_from_current, starting at and
 // regularised by the prior N(prior_mean, prior_covariance) on it (prior_covariance must be
 // positive definite). The base frame is where the motion prior lives (the last fused scan);
@@ -72,6 +88,15 @@ std::optional<ScanMatch> MatchScans(const ScanPoints& reference, const Pose2D& r
                                     const ScanPoints& current, const Pose2D& prior_mean,
                                     const Eigen::Matrix3d& prior_covariance,
                                     const ScanMatchOptions& options);
+
+// The same against any reference, starting the iterations at `start` (the prior mean when
+// null; the prior stays what it is).
+std::optional<ScanMatch> MatchToReference(const MatchReference& reference,
+                                          const Pose2D& reference_from_base,
+                                          const ScanPoints& current, const Pose2D& prior_mean,
+                                          const Eigen::Matrix3d& prior_covariance,
+                                          const ScanMatchOptions& options,
+                                          const Pose2D* start = nullptr);
 
 // x - prior as (dx, dy, dtheta wrapped): the error of a pose estimate from its prior.
 Eigen::Vector3d PoseInnovation(const Eigen::Vector3d& x, const Pose2D& prior);

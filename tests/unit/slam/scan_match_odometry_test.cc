@@ -69,5 +69,41 @@ TEST_F(ScanMatchOdometryTest, AScanWithoutBeamsDropsTheKeyframeAndResetForgetsTh
                                &delta_covariance, &pending));
 }
 
+TEST_F(ScanMatchOdometryTest, ASubmapKeepsRecentScansSpacedApartAndStartsAgainOnARefusal) {
+  options_.set_submap_scans(3);
+  options_.set_submap_spacing_m(0.25);
+  ScanMatchOdometry odometry(options_);
+  std::vector<StampedOffset> pending;
+  Pose2D truth(-2.0, -1.0, 0.0);
+  Pose2D estimate = truth;
+  std::vector<int> reference_scans;
+  for (int step = 0; step < 12; ++step) {
+    const Pose2D motion(0.1, 0.0, DegToRad(1.0));
+    Pose2D delta = motion * Pose2D(0.02, 0.005, DegToRad(0.3));  // the wheels' error
+    Eigen::Matrix3d delta_covariance = prior_;
+    if (step > 0) truth = truth * motion;
+    const bool matched = odometry.Refine(PointsAt(truth), prior_, Time(), Time(), &delta,
+                                         &delta_covariance, &pending);
+    EXPECT_EQ(matched, step > 0);
+    if (step > 0) estimate = estimate * delta;
+    reference_scans.push_back(odometry.reference_scans());
+  }
+  // The previous scan and the older ones at least 0.25 m apart (0.1 m steps: every third
+  // scan), up to three.
+  EXPECT_EQ(reference_scans, (std::vector<int>{1, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3}));
+  // Eleven matched steps, with the wheels 2 cm and 0.3 deg off at each.
+  EXPECT_NEAR(estimate.x, truth.x, 0.01);
+  EXPECT_NEAR(estimate.y, truth.y, 0.01);
+  EXPECT_NEAR(estimate.theta, truth.theta, DegToRad(0.2));
+
+  // A scan of somewhere else is refused and the submap starts again from it.
+  Pose2D delta;
+  Eigen::Matrix3d delta_covariance = prior_;
+  EXPECT_FALSE(odometry.Refine(PointsAt(Pose2D(2.0, 2.0, 2.5)), prior_, Time(), Time(), &delta,
+                               &delta_covariance, &pending));
+  EXPECT_EQ(odometry.reference_scans(), 1);
+  EXPECT_EQ(odometry.stats().refusals, 1u);
+}
+
 }  // namespace
 }  // namespace mrslam::slam
