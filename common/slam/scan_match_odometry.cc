@@ -43,6 +43,7 @@ std::optional<ScanMatch> ScanMatchOdometry::Match(const ScanPoints& points, cons
     ++stats_.submap_disagreements;
     return first;
   }
+  ++stats_.submap_matches;
   return refined;
 }
 

@@ -32,8 +32,10 @@ struct ScanMatchStats {
   // could not see (retry_refused_in_view).
   uint64_t odometry_rejections = 0;
   uint64_t in_view_retries = 0;
-  // With a submap: matches whose submap refinement moved them past
-  // ScanMatchOptions.submap_gate_chi2 from the previous scan's match, which then stood.
+  // With a submap, among the matches: those the submap refined, and those whose submap
+  // match moved past ScanMatchOptions.submap_gate_chi2 from the previous scan's, which
+  // then stood.
+  uint64_t submap_matches = 0;
   uint64_t submap_disagreements = 0;
 };
 

@@ -265,6 +265,14 @@ void PrintSummary(const EstimatorOptions& options, const SlamEstimator& estimato
                  static_cast<unsigned long long>(filter.stats().scan_match.in_view_retries),
                  static_cast<unsigned long long>(filter.stats().scan_match.refusals),
                  static_cast<unsigned long long>(filter.stats().scan_match.odometry_rejections));
+    if (fastslam.scan_match().submap_scans() > 1) {
+      std::fprintf(stderr,
+                   "mrslam slam: the local submap refined %llu of those matches; %llu times "
+                   "it disagreed with the previous scan, whose match stood\n",
+                   static_cast<unsigned long long>(filter.stats().scan_match.submap_matches),
+                   static_cast<unsigned long long>(
+                       filter.stats().scan_match.submap_disagreements));
+    }
   }
   if (fastslam.line_noise_adaptation().enabled()) {
     std::fprintf(stderr, "mrslam slam: line model noise estimated at the end: %.4f m, %.3f deg\n",

@@ -95,6 +95,9 @@ TEST_F(ScanMatchOdometryTest, ASubmapKeepsRecentScansSpacedApartAndStartsAgainOn
   EXPECT_NEAR(estimate.x, truth.x, 0.01);
   EXPECT_NEAR(estimate.y, truth.y, 0.01);
   EXPECT_NEAR(estimate.theta, truth.theta, DegToRad(0.2));
+  // Every match from the third scan on had older scans to refine it (no gate).
+  EXPECT_EQ(odometry.stats().submap_matches, 10u);
+  EXPECT_EQ(odometry.stats().submap_disagreements, 0u);
 
   // A scan of somewhere else is refused and the submap starts again from it.
   Pose2D delta;
@@ -103,6 +106,33 @@ TEST_F(ScanMatchOdometryTest, ASubmapKeepsRecentScansSpacedApartAndStartsAgainOn
                                &delta_covariance, &pending));
   EXPECT_EQ(odometry.reference_scans(), 1);
   EXPECT_EQ(odometry.stats().refusals, 1u);
+}
+
+TEST_F(ScanMatchOdometryTest, WhereTheSubmapDisagreesThePreviousScansMatchStands) {
+  // A gate nothing passes: every step is the match against the previous scan alone, the
+  // same as without a submap, to the bit.
+  ScanMatchOptions gated = options_;
+  gated.set_submap_scans(4);
+  gated.set_submap_spacing_m(0.15);
+  gated.set_submap_gate_chi2(1e-12);
+  ScanMatchOdometry with_submap(gated);
+  ScanMatchOdometry previous_only(options_);
+  std::vector<StampedOffset> pending;
+  Pose2D truth(-2.0, -1.0, 0.0);
+  for (int step = 0; step < 8; ++step) {
+    const Pose2D motion(0.1, 0.02, DegToRad(-2.0));
+    if (step > 0) truth = truth * motion;
+    const Pose2D odometry = motion * Pose2D(0.02, 0.005, DegToRad(0.3));
+    Pose2D a = odometry, b = odometry;
+    Eigen::Matrix3d a_cov = prior_, b_cov = prior_;
+    with_submap.Refine(PointsAt(truth), prior_, Time(), Time(), &a, &a_cov, &pending);
+    previous_only.Refine(PointsAt(truth), prior_, Time(), Time(), &b, &b_cov, &pending);
+    EXPECT_EQ(a.vector(), b.vector()) << "step " << step;
+    EXPECT_EQ(a_cov, b_cov) << "step " << step;
+  }
+  EXPECT_EQ(with_submap.stats().matches, 7u);
+  EXPECT_EQ(with_submap.stats().submap_matches, 0u);
+  EXPECT_EQ(with_submap.stats().submap_disagreements, 6u);
 }
 
 }  // namespace
