@@ -4,7 +4,6 @@ mrslam_add_library(lines
     adaptive_breakpoints.h adaptive_breakpoints.cc
     corners.h corners.cc
     line_extractor.h line_extractor.cc
-    line_bow.h line_bow.cc
     line_fit.h line_fit.cc
     multiple_line_fit.h multiple_line_fit.cc
     split_and_merge.h split_and_merge.cc

@@ -15,4 +15,4 @@ mrslam_add_library(slam
   PROTOS fastslam_options.proto map_match_options.proto line_noise_options.proto
   DEPS mrslam::geometry mrslam::time mrslam::sensor mrslam::map mrslam::status mrslam::config
     mrslam::motion mrslam::pose Eigen3::Eigen
-  PRIVATE_DEPS mrslam::check mrslam::lines)
+  PRIVATE_DEPS mrslam::check)

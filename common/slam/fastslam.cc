@@ -10,7 +10,6 @@
 #include "common/check/check.h"
 #include "common/config/options_loader.h"
 #include "common/geometry/angle.h"
-#include "common/lines/line_bow.h"
 #include "common/slam/laser_view.h"
 #include "common/slam/resampling.h"
 
@@ -137,8 +136,7 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
   time_ = to;
 }
 
-std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
-                                                        const LaserScan* scan) {
+std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) {
   const double sigma_rho = line_noise_.sigma_rho();
   const double sigma_theta = line_noise_.sigma_theta();
   const double var_rho = sigma_rho * sigma_rho;
@@ -166,27 +164,6 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
       continue;
     }
     if (in_laser.length() < options_.min_line_length_m()) continue;
-    // A line of a curve (line_bow.h), where the lines' own scan came with them.
-    if ((options_.max_line_bow_m() > 0.0 || options_.line_bow_noise_gain() > 0.0) &&
-        scan != nullptr) {
-      constexpr double kBowBand = 0.1;  // m: the beams taken for the line's
-      const double bow = LineBow(*scan, f, kBowBand);
-      if (std::isfinite(bow) && options_.max_line_bow_m() > 0.0 &&
-          bow > options_.max_line_bow_m()) {
-        ++stats_.bowed_lines;
-        continue;
-      }
-      if (std::isfinite(bow) && options_.line_bow_noise_gain() > 0.0) {
-        // The chord of a bow b over a length L turns by up to 4 b / L at its ends: that
-        // much heading, about the segment's midpoint, and b of offset.
-        const double g = options_.line_bow_noise_gain();
-        const double var_turn = std::pow(g * 4.0 * bow / in_laser.length(), 2);
-        const double t = AlongLine(in_laser.line, 0.5 * (f.first_point + f.last_point));
-        Eigen::Matrix2d bow_noise;
-        bow_noise << std::pow(g * bow, 2) + t * t * var_turn, t * var_turn, t * var_turn, var_turn;
-        in_laser.covariance += bow_noise;
-      }
-    }
     out.push_back(TransformMeasurement(lines.robot_from_laser, in_laser));
     if (options_.line_noise_adaptation().enabled()) {  // only CollectInnovations reads it
       model_noise_.push_back(TransformMeasurement(lines.robot_from_laser, noise_only).covariance);
@@ -478,7 +455,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(const std::vector<LineMeasure
 UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   UpdateResult result;
   if (!initialized_) return result;
-  const std::vector<LineMeasurement> measurements = MakeMeasurements(lines, scan);
+  const std::vector<LineMeasurement> measurements = MakeMeasurements(lines);
   result.lines_used = static_cast<int>(measurements.size());
   result.line_sigma_rho = line_noise_.sigma_rho();
   result.line_sigma_theta = line_noise_.sigma_theta();

@@ -67,8 +67,6 @@ struct FastSlamStats {
   // those where it was tried and refused, summed over particles.
   uint64_t map_matches = 0;
   uint64_t map_match_refusals = 0;
-  // Lines left out because their beams bowed more than max_line_bow_m.
-  uint64_t bowed_lines = 0;
 };
 
 struct UpdateResult {
@@ -181,7 +179,7 @@ class FastSlam {
 
   // The scan's lines in the robot frame with the model noise added; the model noise's own
   // part of each one's covariance goes to model_noise_ (for line_noise_).
-  std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines, const LaserScan* scan);
+  std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines);
   // The previous best particle's matched lines tell line_noise_ how large the model noise
   // is: their innovation covariance `prior_part` (H_x Sigma H_x^T, zero for a drawn pose)
   // plus the landmark-and-noise term, less the model noise.
