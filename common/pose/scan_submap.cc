@@ -16,8 +16,10 @@ void ScanSubmap::Clear() {
 }
 
 int64_t ScanSubmap::CellKey(int64_t cx, int64_t cy) const {
-  // 32 bits a side: cells of a few decimetres cover hundreds of kilometres.
-  return (cx << 32) ^ (cy & 0xffffffffLL);
+  // 32 bits a side: cells of a few decimetres cover hundreds of kilometres. Shifted as
+  // unsigned: a negative cell index is a valid one.
+  return static_cast<int64_t>((static_cast<uint64_t>(cx) << 32) ^
+                              (static_cast<uint64_t>(cy) & 0xffffffffULL));
 }
 
 void ScanSubmap::Add(const ScanPoints& scan, const Pose2D& frame_from_robot) {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <string>
 #include <thread>
 
 #include "common/dds/conversions.h"
@@ -15,7 +18,10 @@ class ReactorTest : public ::testing::Test {
  protected:
   ReactorTest()
       : participant_(mrslam::testing::kReactorTestDomain, mrslam::testing::LoopbackConfig()),
-        topic_(participant_, topics::kGyro, "reactor_test/"),
+        // ctest runs each of these tests as its own process, two at a time, on the one
+        // domain: the process id in the prefix keeps one test's reader from another's
+        // writer (it matched, and MatchedReaders said 2).
+        topic_(participant_, topics::kGyro, "reactor_test/" + std::to_string(::getpid()) + "/"),
         writer_(participant_, topic_),
         reader_(participant_, topic_, "chair1"),
         reactor_(participant_) {}
