@@ -23,6 +23,7 @@ LineExtractor::LineExtractor(const lines::LineExtractionOptions& options) {
   residual_noise_ = options.fit().residual_noise();
   multiple_enabled_ = options.multiple().enabled();
   multiple_.tolerance = DegToRad(options.multiple().tolerance_deg());
+  multiple_.consistency_chi2 = options.multiple().consistency_chi2();
   multiple_.reference = options.multiple().reference() == lines::MultipleFitOptions::MOST_POINTS
                             ? MultipleFitParams::Reference::kMostPoints
                             : MultipleFitParams::Reference::kLongest;

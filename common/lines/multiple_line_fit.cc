@@ -28,15 +28,25 @@ MultipleFitResult FitMultipleLines(const MultipleFitParams& params, SegmentFit* 
   // PAPER.md 1, step 6: A = sum [2 Sxy cos(2c) + (Syy - Sxx) sin(2c)],
   // B = sum [(Syy - Sxx) cos(2c) - 2 Sxy sin(2c)], delta = 1/2 atan2(-A, B).
   // A line is constrained when its angle to the reference is within the tolerance of a
-  // multiple of pi/2; c_k is then the reference angle plus that multiple.
-  double a = 0.0, b = 0.0, information = 0.0;
+  // multiple of pi/2 (and, with consistency_chi2, within its noise of it); c_k is then the
+  // reference angle plus that multiple.
+  // The reference's variance as fitted alone: the second pass below runs after the
+  // reference has been refitted, and must make the same decisions as the first. Each other
+  // line is tested before its own refit.
+  const double ref_var_theta = fits[ref].line.covariance(1, 1);
   auto constraint_of = [&](size_t k, double* c) {
     const double offset = AngleDifference(fits[k].line.theta, theta0);
     const double quarters = std::round(offset / kQuarter);
-    if (std::abs(offset - quarters * kQuarter) > params.tolerance) return false;
+    const double off = offset - quarters * kQuarter;
+    if (std::abs(off) > params.tolerance) return false;
+    if (params.consistency_chi2 > 0.0 && k != ref &&
+        off * off > params.consistency_chi2 * (fits[k].line.covariance(1, 1) + ref_var_theta)) {
+      return false;
+    }
     *c = theta0 + quarters * kQuarter;
     return true;
   };
+  double a = 0.0, b = 0.0, information = 0.0;
   for (size_t k = 0; k < n; ++k) {
     double c;
     if (!constraint_of(k, &c)) continue;

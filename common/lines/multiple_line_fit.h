@@ -15,6 +15,12 @@ struct MultipleFitParams {
   double tolerance = 0.0873;  // rad: within this of 0, pi/2, pi, 3pi/2 is constrained
   enum class Reference { kLongest, kMostPoints };
   Reference reference = Reference::kLongest;
+  // Also required, when above 0: the squared angle offset within this many of its
+  // variance (the line's and the reference's theta variances summed). A chord of a curve
+  // is a few degrees off a wall that is measured to a tenth of one; snapped to it with
+  // the pooled variance, it turns the pose (docs/results/eval-suite.md). 0: tolerance only,
+  // the article's test (LineExtractionOptions' default is 9).
+  double consistency_chi2 = 0.0;
 };
 
 struct MultipleFitResult {

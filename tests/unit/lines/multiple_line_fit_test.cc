@@ -86,6 +86,45 @@ TEST_F(MultipleLineFitTest, NoiselessRectangleIsRecoveredExactly) {
 }
 
 // PAPER.md 1: the article's Figure 1 claim, over many noisy rooms.
+TEST_F(MultipleLineFitTest, TheConsistencyTestLeavesACurvesChordAlone) {
+  // A chord of a curved wall, 3 deg off the wall it joins: within the article's 5 deg
+  // tolerance, but both are measured to a fraction of a degree.
+  auto chord_and_wall = [&] {
+    return std::vector<SegmentFit>{
+        FitPoints(CanonicalLine(2.0, 0.0), -2.0, 4.0, 80, 0.002, &rng_),             // reference
+        FitPoints(CanonicalLine(2.0, DegToRad(3.0)), 2.0, 2.0, 40, 0.002, &rng_),  // chord
+    };
+  };
+  std::vector<SegmentFit> article = chord_and_wall();
+  EXPECT_EQ(FitMultipleLines(params_, article.data(), article.size()).constrained, 2);
+  EXPECT_NEAR(AngleDifference(article[1].line.theta, article[0].line.theta), 0.0, kExactTolerance);
+
+  params_.consistency_chi2 = 9.0;
+  std::vector<SegmentFit> tested = chord_and_wall();
+  const LineFeature chord_before = tested[1].line;
+  EXPECT_EQ(FitMultipleLines(params_, tested.data(), tested.size()).constrained, 1);
+  EXPECT_EQ(tested[1].line.theta, chord_before.theta);
+  EXPECT_NEAR(RadToDeg(AngleDifference(tested[1].line.theta, tested[0].line.theta)), 3.0, 0.2);
+}
+
+TEST_F(MultipleLineFitTest, TheConsistencyTestStillConstrainsTrulyOrthogonalWalls) {
+  // Walls that are orthogonal, measured with the noise their fits assume (1 cm): the
+  // chi-square 9 test (3 sigma) keeps about 99.7 % of them constrained.
+  params_.consistency_chi2 = 9.0;
+  constexpr int kTrials = 200;
+  int both = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const double rotation = trial * 0.03;
+    std::vector<SegmentFit> fits = {
+        FitPoints(CanonicalLine(2.0, rotation), -2.0, 4.0, 80, 0.01 / std::sqrt(2.0), &rng_),
+        FitPoints(CanonicalLine(1.5, rotation + kPi / 2.0), -1.0, 2.0, 40, 0.01 / std::sqrt(2.0),
+                  &rng_),
+    };
+    if (FitMultipleLines(params_, fits.data(), fits.size()).constrained == 2) ++both;
+  }
+  EXPECT_GE(both, kTrials * 95 / 100);
+}
+
 TEST_F(MultipleLineFitTest, InARectangularRoomTheMultipleFitHasLowerAngleError) {
   constexpr int kRooms = 300;
   constexpr double kSigmaR = 0.02;
