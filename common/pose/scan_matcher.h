@@ -22,6 +22,11 @@
 
 namespace mrslam {
 
+// Whether `bearing` lies within `half_width` of `center` (rad; the span may cross pi).
+inline bool BearingInSpan(double bearing, double center, double half_width) {
+  return std::abs(AngleDifference(bearing, center)) <= half_width;
+}
+
 // The usable beam end points of one scan in the robot frame, in beam order, with a unit
 // normal for each point whose neighbours lie on a line (zero where they do not).
 struct ScanPoints {
@@ -36,7 +41,7 @@ struct ScanPoints {
   double view_center = 0.0;
   double view_half_width = kPi;
   bool InView(double bearing) const {
-    return std::abs(AngleDifference(bearing, view_center)) <= view_half_width;
+    return BearingInSpan(bearing, view_center, view_half_width);
   }
 };
 

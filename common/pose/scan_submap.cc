@@ -46,7 +46,7 @@ int ScanSubmap::Nearest(const Eigen::Vector2d& q, double radius, double* distanc
     for (const View& view : views_) {
       const Eigen::Vector2d in_laser = view.laser_from_frame * q;
       const double bearing = std::atan2(in_laser.y(), in_laser.x());
-      if (std::abs(AngleDifference(bearing, view.center)) <= view.half_width) {
+      if (BearingInSpan(bearing, view.center, view.half_width)) {
         *in_view = true;
         break;
       }
