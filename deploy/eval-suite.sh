@@ -20,9 +20,8 @@
 # for every offline run (as `mrslam slam --set`), to compare a candidate setting, and
 # --lines-config FILE replaces the line extraction options (LineExtractionOptions, as
 # `mrslam slam --lines-config`); the services run the shipped files, so neither goes with
-# --services. Worlds
-# 1-1000 are for choosing settings (docs/results/eval-suite.md says how); 1001 on are
-# kept for reporting.
+# --services. Worlds 1-1000 are for choosing settings (docs/results/eval-suite.md says
+# how); 1001 on are kept for reporting.
 # --services runs every world and log through the services as well (deploy/live_eval.sh,
 # --rate X, default 10; DDS domain D, default 63) and adds their figure beside the offline
 # one.
@@ -34,7 +33,7 @@
 # folder). MRSLAM_BIN=DIR runs the binaries in DIR instead of build/bin.
 set -euo pipefail
 script=$(realpath "$0")
-usage() { sed -n '2,34p' "$script"; }
+usage() { sed -n '2,33p' "$script"; }
 
 worlds=20; first_world=1001; seeds=3; log_seeds=""; services=0; rate=10; logs=""
 use_logs=1; out=""; doc=""; build=1; overrides=(); domain=63

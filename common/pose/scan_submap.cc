@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "common/geometry/angle.h"
-
 namespace mrslam {
 
 ScanSubmap::ScanSubmap(double cell_m) : cell_m_(cell_m) {}

@@ -85,7 +85,6 @@ TEST_F(MultipleLineFitTest, NoiselessRectangleIsRecoveredExactly) {
   }
 }
 
-// PAPER.md 1: the article's Figure 1 claim, over many noisy rooms.
 TEST_F(MultipleLineFitTest, TheConsistencyTestLeavesACurvesChordAlone) {
   // A chord of a curved wall, 3 deg off the wall it joins: within the article's 5 deg
   // tolerance, but both are measured to a fraction of a degree.
@@ -125,6 +124,7 @@ TEST_F(MultipleLineFitTest, TheConsistencyTestStillConstrainsTrulyOrthogonalWall
   EXPECT_GE(both, kTrials * 95 / 100);
 }
 
+// PAPER.md 1: the article's Figure 1 claim, over many noisy rooms.
 TEST_F(MultipleLineFitTest, InARectangularRoomTheMultipleFitHasLowerAngleError) {
   constexpr int kRooms = 300;
   constexpr double kSigmaR = 0.02;
