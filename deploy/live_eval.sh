@@ -84,7 +84,7 @@ relations_error() {
   fi
 }
 
-# Runs the services over the log with filter seed $1; the best path lands in $2.
+# Runs the services over the log with filter seed $1; the whole path lands in $2.
 run_services() {
   local seed=$1 trajectory=$2 logs=$out/logs.$1
   mkdir -p "$logs"

@@ -2,7 +2,7 @@
 # The main job: the five services and the live view (mrslam-web, its address printed) on
 # loopback with the simulated wheelchair's loop run, to the end; then it stops them
 # cleanly and leaves in OUT (default out/):
-#   map.lmap (line map file), trajectory.txt (best particle's path), truth.txt (ground
+#   map.lmap (line map file), trajectory.txt (the filter's whole path), truth.txt (ground
 #   truth), online.txt (poses as published), run.rec (recording of every topic), map.svg
 #   (map, trajectory and ground truth), logs/ (one log per service).
 #

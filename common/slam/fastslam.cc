@@ -620,6 +620,22 @@ std::vector<PathPose> FastSlam::BestPath() const {
   return path;
 }
 
+std::vector<PathPose> FastSlam::MeanPath() const {
+  std::vector<PathNodePtr> leaves;
+  std::vector<double> log_weights;
+  leaves.reserve(particles_.size());
+  log_weights.reserve(particles_.size());
+  for (const Particle& p : particles_) {
+    leaves.push_back(p.node);
+    log_weights.push_back(p.log_weight);
+  }
+  return slam::MeanPath(leaves, NormalizeLogWeights(log_weights), pending_);
+}
+
+std::vector<PathPose> FastSlam::EstimatedPath() const {
+  return options_.path_estimate() == FastSlamOptions::WEIGHTED_MEAN ? MeanPath() : BestPath();
+}
+
 uint32_t FastSlam::BestLandmarkCount() const {
   return particles_.empty() ? 0 : particles_[best_].map->num_alive();
 }

@@ -130,6 +130,10 @@ class FastSlam {
   // Its map (live landmarks).
   LineMap BestMap() const;
   uint32_t BestLandmarkCount() const;
+  // The weighted mean of all particles' paths (path_tree.h MeanPath), the same rows.
+  std::vector<PathPose> MeanPath() const;
+  // The path FastSlamOptions.path_estimate chooses: BestPath or MeanPath.
+  std::vector<PathPose> EstimatedPath() const;
 
   // Moves particle i (tests; re-localisation of a kidnapped robot). Its path gets no row.
   void SetParticlePose(int i, const Pose2D& map_from_robot) { particles_[i].pose = map_from_robot; }

@@ -1,6 +1,8 @@
 #include "common/slam/path_tree.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 
 namespace mrslam::slam {
 
@@ -33,10 +35,12 @@ const PathNode* CommonAncestor(std::vector<const PathNode*> leaves) {
   }
 }
 
-std::vector<PathPose> ExtractPath(const PathNodePtr& leaf,
-                                  const std::vector<StampedOffset>& trailing) {
+namespace {
+
+std::vector<PathPose> ExtractPathFrom(const PathNode* leaf,
+                                      const std::vector<StampedOffset>& trailing) {
   std::vector<const PathNode*> chain;
-  for (const PathNode* node = leaf.get(); node != nullptr; node = node->parent().get()) {
+  for (const PathNode* node = leaf; node != nullptr; node = node->parent().get()) {
     chain.push_back(node);
   }
   std::reverse(chain.begin(), chain.end());
@@ -50,10 +54,123 @@ std::vector<PathPose> ExtractPath(const PathNodePtr& leaf,
     }
     if (i > 0) path.push_back({chain[i]->stamp(), chain[i]->map_from_robot()});
   }
-  if (leaf) {
+  if (leaf != nullptr) {
     for (const StampedOffset& offset : trailing) {
       path.push_back({offset.stamp, leaf->map_from_robot() * offset.parent_from_robot});
     }
+  }
+  return path;
+}
+
+struct WeightedNode {
+  const PathNode* node;
+  double weight;
+};
+
+// One entry per distinct node, its weights summed.
+std::vector<WeightedNode> MergeSameNodes(std::vector<WeightedNode> nodes) {
+  std::sort(nodes.begin(), nodes.end(), [](const WeightedNode& a, const WeightedNode& b) {
+    return std::less<const PathNode*>()(a.node, b.node);
+  });
+  std::vector<WeightedNode> merged;
+  for (const WeightedNode& n : nodes) {
+    if (!merged.empty() && merged.back().node == n.node) {
+      merged.back().weight += n.weight;
+    } else {
+      merged.push_back(n);
+    }
+  }
+  return merged;
+}
+
+class PoseMean {
+ public:
+  void Add(const Pose2D& pose, double weight) {
+    x_ += weight * pose.x;
+    y_ += weight * pose.y;
+    cos_ += weight * std::cos(pose.theta);
+    sin_ += weight * std::sin(pose.theta);
+  }
+  // The weights added must sum to 1.
+  Pose2D Mean() const { return Pose2D(x_, y_, std::atan2(sin_, cos_)); }
+
+ private:
+  double x_ = 0.0, y_ = 0.0, cos_ = 0.0, sin_ = 0.0;
+};
+
+size_t OffsetCount(const PathNode& node) {
+  return node.offsets_before() ? node.offsets_before()->size() : 0;
+}
+
+}  // namespace
+
+std::vector<PathPose> ExtractPath(const PathNodePtr& leaf,
+                                  const std::vector<StampedOffset>& trailing) {
+  return ExtractPathFrom(leaf.get(), trailing);
+}
+
+std::vector<PathPose> MeanPath(const std::vector<PathNodePtr>& leaves,
+                               const std::vector<double>& weights,
+                               const std::vector<StampedOffset>& trailing) {
+  if (leaves.empty() || leaves.size() != weights.size()) return {};
+  size_t heaviest = 0;
+  double total = 0.0;
+  bool usable = true;
+  for (size_t k = 0; k < leaves.size(); ++k) {
+    usable = usable && leaves[k] != nullptr && std::isfinite(weights[k]) && weights[k] >= 0.0 &&
+             leaves[k]->depth() == leaves.front()->depth();
+    total += weights[k];
+    if (std::isfinite(weights[k]) &&
+        (!std::isfinite(weights[heaviest]) || weights[k] > weights[heaviest])) {
+      heaviest = k;
+    }
+  }
+  const auto heaviest_path = [&] { return ExtractPathFrom(leaves[heaviest].get(), trailing); };
+  if (!usable || !(total > 0.0) || !std::isfinite(total)) return heaviest_path();
+
+  // Levels of distinct nodes from the leaves up to where the paths meet (one node, which
+  // carries the whole weight) or to their distinct roots.
+  std::vector<std::vector<WeightedNode>> levels(1);
+  for (size_t k = 0; k < leaves.size(); ++k) {
+    levels[0].push_back({leaves[k].get(), weights[k] / total});
+  }
+  levels[0] = MergeSameNodes(std::move(levels[0]));
+  while (levels.back().size() > 1 && levels.back().front().node->depth() > 0) {
+    std::vector<WeightedNode> up;
+    up.reserve(levels.back().size());
+    for (const WeightedNode& n : levels.back()) up.push_back({n.node->parent().get(), n.weight});
+    levels.push_back(MergeSameNodes(std::move(up)));
+  }
+  for (const std::vector<WeightedNode>& level : levels) {
+    for (const WeightedNode& n : level) {
+      if (OffsetCount(*n.node) != OffsetCount(*level.front().node)) return heaviest_path();
+    }
+  }
+
+  std::vector<PathPose> path;
+  if (levels.back().size() == 1) path = ExtractPathFrom(levels.back().front().node, {});
+  for (size_t i = levels.size() - 1; i-- > 0;) {
+    const std::vector<WeightedNode>& level = levels[i];
+    const PathNode& first = *level.front().node;
+    for (size_t j = 0; j < OffsetCount(first); ++j) {
+      PoseMean mean;
+      for (const WeightedNode& n : level) {
+        mean.Add(
+            n.node->parent()->map_from_robot() * (*n.node->offsets_before())[j].parent_from_robot,
+            n.weight);
+      }
+      path.push_back({(*first.offsets_before())[j].stamp, mean.Mean()});
+    }
+    PoseMean mean;
+    for (const WeightedNode& n : level) mean.Add(n.node->map_from_robot(), n.weight);
+    path.push_back({first.stamp(), mean.Mean()});
+  }
+  for (const StampedOffset& offset : trailing) {
+    PoseMean mean;
+    for (const WeightedNode& n : levels.front()) {
+      mean.Add(n.node->map_from_robot() * offset.parent_from_robot, n.weight);
+    }
+    path.push_back({offset.stamp, mean.Mean()});
   }
   return path;
 }

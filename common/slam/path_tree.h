@@ -76,6 +76,20 @@ const PathNode* CommonAncestor(std::vector<const PathNode*> leaves);
 std::vector<PathPose> ExtractPath(const PathNodePtr& leaf,
                                   const std::vector<StampedOffset>& trailing = {});
 
+// The weighted mean of the paths ending at `leaves`, row by row: positions averaged, headings
+// by the mean of their unit vectors, `trailing` after each leaf as in ExtractPath. A filter's
+// best particle's path is one sample of the paths its particles hold; this is their mean,
+// the estimate of the whole path given all the data that a sample scatters about. Where the
+// paths have met, it is their shared path exactly. Weights need not be normalised. The
+// leaves must lie at one depth with as many offsets between the same levels (a filter's
+// particles do: each fused update adds one node to every particle); otherwise, or without
+// a positive finite total weight, it is the path of the heaviest leaf (of
+// those with a finite weight). Costs the rows plus
+// the distinct nodes below the meeting point.
+std::vector<PathPose> MeanPath(const std::vector<PathNodePtr>& leaves,
+                               const std::vector<double>& weights,
+                               const std::vector<StampedOffset>& trailing = {});
+
 }  // namespace mrslam::slam
 
 #endif  // MRSLAM_COMMON_SLAM_PATH_TREE_H_

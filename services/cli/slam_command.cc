@@ -322,7 +322,7 @@ int RunSlam(const SlamFlags& flags) {
 
   eval::Trajectory trajectory = run.online;
   if (!flags.online) {
-    for (const slam::PathPose& p : estimator->filter().BestPath()) {
+    for (const slam::PathPose& p : estimator->filter().EstimatedPath()) {
       trajectory.push_back({p.stamp, p.map_from_robot});
     }
   }
@@ -365,7 +365,7 @@ Command AddSlamCommand(CLI::App& tool) {
       ->required();
   app->add_option("--map-out", flags->map_out, "Output line map file (best particle)");
   app->add_flag("--online", flags->online,
-                "Write the estimate as published at each scan, not the best path");
+                "Write the estimate as published at each scan, not the whole path at the end");
   app->add_option("--period", flags->period_s, "Prediction period Ts, s (multirate)")
       ->check(NumberLikeField<SchedulerOptions>("prediction_period_s"));
   app->add_option("--lines-config", flags->lines_config, "LineExtractionOptions text file")

@@ -575,7 +575,7 @@ void EstimatorService::WriteTrajectory(bool final) {
   last_trajectory_write_ = std::chrono::steady_clock::now();
   updates_at_trajectory_write_ = updates_;
   eval::Trajectory trajectory;
-  for (const slam::PathPose& p : estimator_->filter().BestPath()) {
+  for (const slam::PathPose& p : estimator_->filter().EstimatedPath()) {
     trajectory.push_back({p.stamp, p.map_from_robot});
   }
   std::ostringstream text;
@@ -586,7 +586,7 @@ void EstimatorService::WriteTrajectory(bool final) {
     return;
   }
   if (final) {
-    spdlog::info("wrote the best particle's path ({} poses) to {}", trajectory.size(),
+    spdlog::info("wrote the estimated path ({} poses) to {}", trajectory.size(),
                  options_.trajectory_out());
   }
 }

@@ -78,7 +78,7 @@ class EstimatorService {
   void OnUpdate(const LineScan& scan, const slam::UpdateResult& result);
   void Advance(Time now);
   void PublishHealth(bool force);
-  // The best path to trajectory_out, atomically; MaybeWriteTrajectory every period.
+  // The whole path (FastSlamOptions.path_estimate) to trajectory_out, atomically; MaybeWriteTrajectory every period.
   void WriteTrajectory(bool final);
   void MaybeWriteTrajectory();
   void StartEstimator(const LineMap* known_map);

@@ -12,8 +12,8 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app) {
         app.add_option("--trajectory", trajectory,
-                       "write the best particle's whole path here as it goes (every "
-                       "trajectory_period_s, atomically) and on shutdown");
+                       "write the filter's whole path (FastSlamOptions.path_estimate) here as it "
+                       "goes (every trajectory_period_s, atomically) and on shutdown");
         app.add_option("--checkpoint", checkpoint,
                        "save the estimate here while running; resume from it on start");
       },

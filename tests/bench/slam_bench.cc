@@ -1,7 +1,8 @@
 // Scaling of the FastSLAM update: time per fused scan against the number of particles
 // (FastSLAM 2.0 mapping a room world), and against the map size (MCL on a known map of
 // N walls: with the spatial index the cost stays flat as the map grows), and of one
-// particle's beams-to-map match against the number of walls near it.
+// particle's beams-to-map match against the number of walls near it; and the whole path
+// reported at the end, the best particle's against the mean of all (path_tree.h).
 
 #include <benchmark/benchmark.h>
 
@@ -12,6 +13,7 @@
 #include "common/slam/beam_map_matcher.h"
 #include "common/slam/fastslam.h"
 #include "common/slam/mcl.h"
+#include "common/slam/path_tree.h"
 #include "tests/support/wall_scan.h"
 #include "tests/support/wall_segments.h"
 #include "tests/support/wall_world.h"
@@ -128,6 +130,41 @@ void BM_MatchBeamsToMap(benchmark::State& state) {
 }
 
 BENCHMARK(BM_MatchBeamsToMap)->Arg(8)->Arg(32)->Arg(64);
+
+// 100 particles' paths of 10000 nodes (intel's 11500 fused scans, about) with one offset
+// row before each node (a scan between fused ones), sharing a trunk and apart for the
+// last state.range(0) nodes: what the estimator writes every trajectory_period_s.
+std::vector<PathNodePtr> ParticlePaths(int apart) {
+  constexpr int kNodes = 10000, kParticles = 100;
+  const auto offsets = std::make_shared<const std::vector<StampedOffset>>(
+      std::vector<StampedOffset>{{Time::FromSeconds(0.0), Pose2D(0.02, 0.0, 0.001)}});
+  PathNodePtr trunk = std::make_shared<PathNode>(Time(), Pose2D(), nullptr);
+  for (int i = 1; i <= kNodes - apart; ++i) {
+    trunk = std::make_shared<PathNode>(Time::FromSeconds(0.1 * i), Pose2D(0.05 * i, 0.0, 0.0),
+                                       trunk, offsets);
+  }
+  std::vector<PathNodePtr> leaves(kParticles, trunk);
+  for (int k = 0; k < kParticles; ++k) {
+    for (int i = kNodes - apart + 1; i <= kNodes; ++i) {
+      leaves[k] = std::make_shared<PathNode>(Time::FromSeconds(0.1 * i),
+                                             Pose2D(0.05 * i, 0.001 * k, 0.0), leaves[k], offsets);
+    }
+  }
+  return leaves;
+}
+
+void BM_BestPath(benchmark::State& state) {
+  const std::vector<PathNodePtr> leaves = ParticlePaths(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(ExtractPath(leaves.front()));
+}
+BENCHMARK(BM_BestPath)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+void BM_MeanPath(benchmark::State& state) {
+  const std::vector<PathNodePtr> leaves = ParticlePaths(static_cast<int>(state.range(0)));
+  const std::vector<double> weights(leaves.size(), 1.0);
+  for (auto _ : state) benchmark::DoNotOptimize(MeanPath(leaves, weights));
+}
+BENCHMARK(BM_MeanPath)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mrslam::slam

@@ -588,6 +588,36 @@ TEST_F(FastSlamTest, RevisitingKnownWallsAddsNoLandmarks) {
   EXPECT_EQ(slam->BestPath().size(), 21u);
 }
 
+TEST_F(FastSlamTest, TheEstimatedPathIsTheBestParticlesOrTheMeanOfAll) {
+  options_.set_min_update_translation_m(0.0);
+  auto run = [&](FastSlamOptions::PathEstimate estimate) {
+    options_.set_path_estimate(estimate);
+    auto slam = Make(FastSlamOptions::FASTSLAM2, 20);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    DriveAnArcThroughTheRoom(slam.get(), [](const UpdateResult&) {});
+    return slam;
+  };
+  auto best = run(FastSlamOptions::BEST_PARTICLE);
+  auto mean = run(FastSlamOptions::WEIGHTED_MEAN);
+  // The same seed and data, so the same filter: only the report differs.
+  const std::vector<PathPose> best_path = best->EstimatedPath();
+  const std::vector<PathPose> mean_path = mean->EstimatedPath();
+  ASSERT_EQ(best_path.size(), best->BestPath().size());
+  ASSERT_EQ(mean_path.size(), best_path.size());
+  double largest_difference = 0.0;
+  for (size_t i = 0; i < best_path.size(); ++i) {
+    EXPECT_EQ(best_path[i].map_from_robot.x, best->BestPath()[i].map_from_robot.x) << i;
+    EXPECT_EQ(mean_path[i].map_from_robot.x, mean->MeanPath()[i].map_from_robot.x) << i;
+    EXPECT_EQ(mean_path[i].stamp, best_path[i].stamp) << i;
+    largest_difference = std::max(largest_difference, (mean_path[i].map_from_robot.translation() -
+                                                       best_path[i].map_from_robot.translation())
+                                                          .norm());
+  }
+  // 20 particles drawn apart: their mean is not the best one's path, and not far from it.
+  EXPECT_GT(largest_difference, 1e-4);
+  EXPECT_LT(largest_difference, 0.1);
+}
+
 // DriveAnArcThroughTheRoom with the line noise estimated (the room's walls are straight:
 // the model noise is nothing but what the extractor says); the noise it ends with, rad.
 double LineSigmaThetaAfterTheRoom(FastSlamOptions options) {
