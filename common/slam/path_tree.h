@@ -83,9 +83,9 @@ std::vector<PathPose> ExtractPath(const PathNodePtr& leaf,
 // paths have met, it is their shared path exactly. Weights need not be normalised. The
 // leaves must lie at one depth with as many offsets between the same levels (a filter's
 // particles do: each fused update adds one node to every particle); otherwise, or without
-// a positive finite total weight, it is the path of the heaviest leaf (of
-// those with a finite weight). Costs the rows plus
-// the distinct nodes below the meeting point.
+// a positive finite total weight, it is the path of the heaviest leaf (of those with a
+// finite weight; the first on a tie). Costs the rows plus the distinct nodes below the
+// meeting point.
 std::vector<PathPose> MeanPath(const std::vector<PathNodePtr>& leaves,
                                const std::vector<double>& weights,
                                const std::vector<StampedOffset>& trailing = {});
