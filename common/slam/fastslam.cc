@@ -10,6 +10,7 @@
 #include "common/check/check.h"
 #include "common/config/options_loader.h"
 #include "common/geometry/angle.h"
+#include "common/geometry/pose_mean.h"
 #include "common/slam/laser_view.h"
 #include "common/slam/resampling.h"
 
@@ -569,15 +570,12 @@ PoseEstimate FastSlam::Estimate() const {
   for (size_t k = 0; k < particles_.size(); ++k) log_weights[k] = particles_[k].log_weight;
   const std::vector<double> weights = NormalizeLogWeights(log_weights);
   std::vector<Pose2D> poses(particles_.size());
-  double x = 0, y = 0, c = 0, s = 0;
+  WeightedPoseMean weighted_mean;
   for (size_t k = 0; k < particles_.size(); ++k) {
     poses[k] = particles_[k].pose * delta_;
-    x += weights[k] * poses[k].x;
-    y += weights[k] * poses[k].y;
-    c += weights[k] * std::cos(poses[k].theta);
-    s += weights[k] * std::sin(poses[k].theta);
+    weighted_mean.Add(poses[k], weights[k]);
   }
-  const Pose2D mean(x, y, std::atan2(s, c));
+  const Pose2D mean = weighted_mean.Mean();
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (size_t k = 0; k < particles_.size(); ++k) {
     const Eigen::Vector3d d(poses[k].x - mean.x, poses[k].y - mean.y,

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <functional>
 
+#include "common/geometry/pose_mean.h"
+
 namespace mrslam::slam {
 
 PathNode::~PathNode() {
@@ -83,21 +85,6 @@ std::vector<WeightedNode> MergeSameNodes(std::vector<WeightedNode> nodes) {
   return merged;
 }
 
-class PoseMean {
- public:
-  void Add(const Pose2D& pose, double weight) {
-    x_ += weight * pose.x;
-    y_ += weight * pose.y;
-    cos_ += weight * std::cos(pose.theta);
-    sin_ += weight * std::sin(pose.theta);
-  }
-  // The weights added must sum to 1.
-  Pose2D Mean() const { return Pose2D(x_, y_, std::atan2(sin_, cos_)); }
-
- private:
-  double x_ = 0.0, y_ = 0.0, cos_ = 0.0, sin_ = 0.0;
-};
-
 size_t OffsetCount(const PathNode& node) {
   return node.offsets_before() ? node.offsets_before()->size() : 0;
 }
@@ -153,7 +140,7 @@ std::vector<PathPose> MeanPath(const std::vector<PathNodePtr>& leaves,
     const std::vector<WeightedNode>& level = levels[i];
     const PathNode& first = *level.front().node;
     for (size_t j = 0; j < OffsetCount(first); ++j) {
-      PoseMean mean;
+      WeightedPoseMean mean;
       for (const WeightedNode& n : level) {
         mean.Add(
             n.node->parent()->map_from_robot() * (*n.node->offsets_before())[j].parent_from_robot,
@@ -161,12 +148,12 @@ std::vector<PathPose> MeanPath(const std::vector<PathNodePtr>& leaves,
       }
       path.push_back({(*first.offsets_before())[j].stamp, mean.Mean()});
     }
-    PoseMean mean;
+    WeightedPoseMean mean;
     for (const WeightedNode& n : level) mean.Add(n.node->map_from_robot(), n.weight);
     path.push_back({first.stamp(), mean.Mean()});
   }
   for (const StampedOffset& offset : trailing) {
-    PoseMean mean;
+    WeightedPoseMean mean;
     for (const WeightedNode& n : levels.front()) {
       mean.Add(n.node->map_from_robot() * offset.parent_from_robot, n.weight);
     }
