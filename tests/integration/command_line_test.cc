@@ -25,8 +25,12 @@ struct Outcome {
 };
 
 Outcome Start(const std::vector<std::string>& argv) {
+  // ctest runs each test in a process of its own, side by side: a counter alone would give
+  // two of them the same file.
   static int n = 0;
-  const std::string log = ::testing::TempDir() + "/command_line_test." + std::to_string(n++);
+  const std::string log = ::testing::TempDir() + "/command_line_test." +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                          "." + std::to_string(n++);
   testing::ChildProcess process(argv, log);
   Outcome run;
   run.exit_code = process.Wait(milliseconds(30000));
