@@ -295,11 +295,15 @@ Pose2D FastSlam::DrawFromLineProposal(const std::vector<LineMeasurement>& measur
       continue;
     }
     ++matched;
-    const Eigen::Matrix2d d_inv = a.landmark_and_noise.inverse();
+    const double robust = options_.robust_line_chi2();
+    const Eigen::Matrix2d d = robust > 0.0 && a.mahalanobis2 > robust
+                                  ? Eigen::Matrix2d(a.landmark_and_noise * (a.mahalanobis2 / robust))
+                                  : a.landmark_and_noise;
+    const Eigen::Matrix2d d_inv = d.inverse();
     info += a.pose_jacobian.transpose() * d_inv * a.pose_jacobian;
     b += a.pose_jacobian.transpose() * d_inv * a.innovation;
     quad += a.innovation.dot(d_inv * a.innovation);
-    log_det_d += std::log(a.landmark_and_noise.determinant());
+    log_det_d += std::log(d.determinant());
   }
   // z(x) = z(prior) + H_x dx, so the fused correction is dx = Sigma_p H_x^T D^-1 nu.
   const Eigen::Matrix3d proposal_cov_raw = info.inverse();

@@ -504,6 +504,36 @@ TEST_F(FastSlamTest, CorridorProposalKeepsThePriorAlongTheCorridor) {
   EXPECT_NEAR(mean_x, 1.0, 0.05);
 }
 
+TEST_F(FastSlamTest, ARobustLineChiSquareCapsHowHardAFarMatchPulls) {
+  // The corridor's walls seen from `dy` across the motion prior, with every line matched
+  // (a huge gate): a near match pulls exactly as without the cap, a far one less, but
+  // still towards the walls.
+  auto mean_y_after = [&](double dy, double robust_chi2) {
+    options_.set_mcl_line_proposal(true);
+    options_.set_resample_neff_ratio(0.0);
+    options_.set_min_update_translation_m(0.0);
+    options_.set_association_gate_chi2(1e6);
+    options_.set_robust_line_chi2(robust_chi2);
+    const LineMap map = MapOf(kCorridor);
+    auto slam = Make(FastSlamOptions::MCL, 50, &map);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    slam->Predict(Time::FromSeconds(1), Eigen::Vector2d(1.0, 0.0));
+    slam->Update(SeeWalls(kCorridor, Pose2D(1.0, dy, 0.0), Time::FromSeconds(1)));
+    double mean_y = 0.0;
+    for (int i = 0; i < slam->num_particles(); ++i) {
+      mean_y += slam->particle_pose(i).y / slam->num_particles();
+    }
+    return mean_y;
+  };
+  EXPECT_DOUBLE_EQ(mean_y_after(0.01, 9.21), mean_y_after(0.01, 0.0));
+  const double full = mean_y_after(0.5, 0.0), capped = mean_y_after(0.5, 9.21);
+  // The motion prior is tighter across than the walls' 5 cm of noise: in full they pull the
+  // particles part of the way; capped, as if they lay at chi-square 9.21.
+  EXPECT_GT(full, 0.05);
+  EXPECT_GT(capped, 0.005);
+  EXPECT_LT(capped, 0.5 * full);
+}
+
 TEST_F(FastSlamTest, UpdateSaysHowWellTheLinesPinThePose) {
   // A room's four walls pin the position to centimetres; a corridor's two leave its axis
   // free, whatever they do across it and for the heading.
