@@ -295,10 +295,12 @@ Pose2D FastSlam::DrawFromLineProposal(const std::vector<LineMeasurement>& measur
       continue;
     }
     ++matched;
+    // A match far out in a wide gate counts as if at robust_line_chi2 (fastslam_options.proto).
     const double robust = options_.robust_line_chi2();
-    const Eigen::Matrix2d d = robust > 0.0 && a.mahalanobis2 > robust
-                                  ? Eigen::Matrix2d(a.landmark_and_noise * (a.mahalanobis2 / robust))
-                                  : a.landmark_and_noise;
+    const Eigen::Matrix2d d =
+        robust > 0.0 && a.mahalanobis2 > robust
+            ? Eigen::Matrix2d(a.landmark_and_noise * (a.mahalanobis2 / robust))
+            : a.landmark_and_noise;
     const Eigen::Matrix2d d_inv = d.inverse();
     info += a.pose_jacobian.transpose() * d_inv * a.pose_jacobian;
     b += a.pose_jacobian.transpose() * d_inv * a.innovation;
