@@ -295,7 +295,7 @@ Pose2D FastSlam::DrawFromLineProposal(const std::vector<LineMeasurement>& measur
       continue;
     }
     ++matched;
-    // A match far out in a wide gate counts as if at robust_line_chi2 (fastslam_options.proto).
+    // A match far out in a wide gate counts about as if at robust_line_chi2 (the proto says).
     const double robust = options_.robust_line_chi2();
     const Eigen::Matrix2d d =
         robust > 0.0 && a.mahalanobis2 > robust

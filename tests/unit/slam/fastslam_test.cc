@@ -528,7 +528,7 @@ TEST_F(FastSlamTest, ARobustLineChiSquareCapsHowHardAFarMatchPulls) {
   EXPECT_DOUBLE_EQ(mean_y_after(0.01, 9.21), mean_y_after(0.01, 0.0));
   const double full = mean_y_after(0.5, 0.0), capped = mean_y_after(0.5, 9.21);
   // The motion prior is tighter across than the walls' 5 cm of noise: in full they pull the
-  // particles part of the way; capped, as if they lay at chi-square 9.21.
+  // particles part of the way; capped, about as if they lay at chi-square 9.21.
   EXPECT_GT(full, 0.05);
   EXPECT_GT(capped, 0.005);
   EXPECT_LT(capped, 0.5 * full);
