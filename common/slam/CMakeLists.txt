@@ -11,6 +11,7 @@ mrslam_add_library(slam
     scan_match_odometry.h scan_match_odometry.cc
     line_noise_estimator.h line_noise_estimator.cc
     fastslam.h fastslam.cc
+    curve_chords.h curve_chords.cc
     mcl.h mcl.cc
   PROTOS fastslam_options.proto map_match_options.proto line_noise_options.proto
   DEPS mrslam::geometry mrslam::time mrslam::sensor mrslam::map mrslam::status mrslam::config

@@ -11,6 +11,7 @@
 #include "common/config/options_loader.h"
 #include "common/geometry/angle.h"
 #include "common/geometry/pose_mean.h"
+#include "common/slam/curve_chords.h"
 #include "common/slam/laser_view.h"
 #include "common/slam/resampling.h"
 
@@ -137,7 +138,8 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
   time_ = to;
 }
 
-std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) {
+std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
+                                                        const LaserScan* scan) {
   const double sigma_rho = line_noise_.sigma_rho();
   const double sigma_theta = line_noise_.sigma_theta();
   const double var_rho = sigma_rho * sigma_rho;
@@ -145,16 +147,28 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines) {
   std::vector<LineMeasurement> out;
   out.reserve(lines.lines.size());
   model_noise_.clear();
-  for (const LineFeature& f : lines.lines) {
+  const CurveChordOptions& chords = options_.curve_chords();
+  const double view_cut_sigma = DegToRad(chords.view_cut_sigma_theta_deg());
+  const std::vector<double> chord_turns =
+      view_cut_sigma > 0.0
+          ? ChordTurns(lines.lines, chords.max_gap_m(), DegToRad(chords.min_turn_deg()),
+                       DegToRad(chords.max_turn_deg()))
+          : std::vector<double>(lines.lines.size(), 0.0);
+  for (size_t k = 0; k < lines.lines.size(); ++k) {
+    const LineFeature& f = lines.lines[k];
+    const double line_var_theta = chord_turns[k] > 0.0 && EndsAtEdgeOfView(f, scan)
+                                      ? var_theta + view_cut_sigma * view_cut_sigma
+                                      : var_theta;
     LineMeasurement noise_only;
     noise_only.line = CanonicalLine(f.rho, f.theta);
-    noise_only.covariance << var_rho, 0.0, 0.0, var_theta;
+    noise_only.covariance << var_rho, 0.0, 0.0, line_var_theta;
     if (options_.line_noise_about_midpoint()) {
       // Offset dw and turn da about the segment's midpoint (fastslam_options.proto), moved
       // to the foot point: rho' = rho + dw + t da, theta' = theta + da, for the midpoint at
       // t along the line.
       const double t = AlongLine(noise_only.line, 0.5 * (f.first_point + f.last_point));
-      noise_only.covariance << var_rho + t * t * var_theta, t * var_theta, t * var_theta, var_theta;
+      noise_only.covariance << var_rho + t * t * line_var_theta, t * line_var_theta,
+          t * line_var_theta, line_var_theta;
     }
     LineMeasurement in_laser = noise_only;
     in_laser.covariance = f.covariance + noise_only.covariance;
@@ -462,7 +476,7 @@ FastSlam::ParticleOutcome FastSlam::UpdateParticle(const std::vector<LineMeasure
 UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   UpdateResult result;
   if (!initialized_) return result;
-  const std::vector<LineMeasurement> measurements = MakeMeasurements(lines);
+  const std::vector<LineMeasurement> measurements = MakeMeasurements(lines, scan);
   result.lines_used = static_cast<int>(measurements.size());
   result.line_sigma_rho = line_noise_.sigma_rho();
   result.line_sigma_theta = line_noise_.sigma_theta();

@@ -181,9 +181,10 @@ class FastSlam {
 
   FastSlam(const FastSlamOptions& options, const LineMap* known_map);
 
-  // The scan's lines in the robot frame with the model noise added; the model noise's own
-  // part of each one's covariance goes to model_noise_ (for line_noise_).
-  std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines);
+  // The scan's lines in the robot frame with the model noise added (more heading noise for
+  // a curve's chord that the edge of `scan`'s view cuts: curve_chords); the model noise's
+  // own part of each one's covariance goes to model_noise_ (for line_noise_).
+  std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines, const LaserScan* scan);
   // The previous best particle's matched lines tell line_noise_ how large the model noise
   // is: their innovation covariance `prior_part` (H_x Sigma H_x^T, zero for a drawn pose)
   // plus the landmark-and-noise term, less the model noise.

@@ -1,6 +1,6 @@
 # Tests of common/slam.
 foreach(test line_landmark data_association resampling landmark_store path_tree
-    line_noise_estimator)
+    line_noise_estimator curve_chords)
   mrslam_add_test(${test}_test SOURCES ${test}_test.cc DEPS mrslam::slam)
 endforeach()
 # The scan-matching tests ray cast their scans with the simulator (tests/support/wall_scan.h).

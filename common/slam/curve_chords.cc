@@ -1,0 +1,54 @@
+#include "common/slam/curve_chords.h"
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+
+namespace mrslam::slam {
+namespace {
+
+// Angle between two undirected lines of normal angles a and b, in [0, pi/2].
+double TurnBetween(double a, double b) {
+  const double d = std::abs(std::remainder(a - b, M_PI));
+  return std::min(d, M_PI - d);
+}
+
+bool EndsMeet(const LineFeature& a, const LineFeature& b, double max_gap) {
+  for (const Eigen::Vector2d& p : {a.first_point, a.last_point}) {
+    for (const Eigen::Vector2d& q : {b.first_point, b.last_point}) {
+      if ((p - q).norm() <= max_gap) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<double> ChordTurns(const std::vector<LineFeature>& lines, double max_gap,
+                               double min_turn, double max_turn) {
+  std::vector<double> turns(lines.size(), 0.0);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    for (size_t j = i + 1; j < lines.size(); ++j) {
+      const double turn = TurnBetween(lines[i].theta, lines[j].theta);
+      if (turn < min_turn || turn > max_turn || !EndsMeet(lines[i], lines[j], max_gap)) continue;
+      turns[i] = std::max(turns[i], turn);
+      turns[j] = std::max(turns[j], turn);
+    }
+  }
+  return turns;
+}
+
+bool EndsAtEdgeOfView(const LineFeature& line, const LaserScan* scan) {
+  if (scan == nullptr || scan->ranges.size() < 2) return false;
+  const double first = scan->angle_min;
+  const double last = first + scan->angle_increment * static_cast<double>(scan->ranges.size() - 1);
+  const double low = std::min(first, last), high = std::max(first, last);
+  const double margin = 2.5 * std::abs(scan->angle_increment);
+  for (const Eigen::Vector2d& p : {line.first_point, line.last_point}) {
+    const double bearing = std::atan2(p.y(), p.x());
+    if (bearing < low + margin || bearing > high - margin) return true;
+  }
+  return false;
+}
+
+}  // namespace mrslam::slam
