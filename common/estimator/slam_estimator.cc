@@ -221,7 +221,7 @@ void SlamEstimator::NoteDataTime(Time stamp) {
 
 void SlamEstimator::ReleaseLinesAboutToBeLate() {
   // Past the scheduler's lag the lines would be refused as late: better fused without
-  // their scan (its beams only refine which landmarks were occluded) than lost.
+  // their scan (no scan match, occlusion or view edge from its beams) than lost.
   if (waiting_lines_.empty() || !newest_data_time_) return;
   const Duration lag = scheduler_->max_lag();
   const Duration wait = lag - lag / 10;

@@ -67,9 +67,10 @@ class SlamEstimator : private MultirateFilter {
   Status AddOdometry(const OdometrySample& odometry);
   Status AddGyro(const YawRateSample& gyro);
   // A raw laser scan whose lines come by AddLines (live: mrslam/scan, the lines from the
-  // line extractor). Kept until its lines are fused: its beams tell which landmarks were
-  // occluded (the miss count, FastSlam::Update). A scan not newer than the previous one
-  // is refused.
+  // line extractor). Kept until its lines are fused: its beams are scan matched, tell which
+  // landmarks were occluded (the miss count) and where the view ends (a curve's chord cut
+  // there gets more heading noise; FastSlam::Update). A scan not newer than the previous
+  // one is refused.
   Status AddLaserScan(LaserScan scan);
   // Lines of a scan. Once raw scans come (AddLaserScan), lines whose scan has not come
   // yet wait for it: this is the one place a scan and its lines are joined, by stamp and

@@ -4,14 +4,13 @@
 #include <cmath>
 #include <initializer_list>
 
+#include "common/geometry/angle.h"
+
 namespace mrslam::slam {
 namespace {
 
 // Angle between two undirected lines of normal angles a and b, in [0, pi/2].
-double TurnBetween(double a, double b) {
-  const double d = std::abs(std::remainder(a - b, M_PI));
-  return std::min(d, M_PI - d);
-}
+double TurnBetween(double a, double b) { return std::abs(std::remainder(a - b, kPi)); }
 
 bool EndsMeet(const LineFeature& a, const LineFeature& b, double max_gap) {
   for (const Eigen::Vector2d& p : {a.first_point, a.last_point}) {
@@ -30,7 +29,8 @@ std::vector<double> ChordTurns(const std::vector<LineFeature>& lines, double max
   for (size_t i = 0; i < lines.size(); ++i) {
     for (size_t j = i + 1; j < lines.size(); ++j) {
       const double turn = TurnBetween(lines[i].theta, lines[j].theta);
-      if (turn < min_turn || turn > max_turn || !EndsMeet(lines[i], lines[j], max_gap)) continue;
+      const bool in_band = turn >= min_turn && turn <= max_turn;  // false for a NaN heading
+      if (!in_band || !EndsMeet(lines[i], lines[j], max_gap)) continue;
       turns[i] = std::max(turns[i], turn);
       turns[j] = std::max(turns[j], turn);
     }
@@ -43,7 +43,7 @@ bool EndsAtEdgeOfView(const LineFeature& line, const LaserScan* scan) {
   const double first = scan->angle_min;
   const double last = first + scan->angle_increment * static_cast<double>(scan->ranges.size() - 1);
   const double low = std::min(first, last), high = std::max(first, last);
-  const double margin = 2.5 * std::abs(scan->angle_increment);
+  const double margin = kViewEdgeBeams * std::abs(scan->angle_increment);
   for (const Eigen::Vector2d& p : {line.first_point, line.last_point}) {
     const double bearing = std::atan2(p.y(), p.x());
     if (bearing < low + margin || bearing > high - margin) return true;

@@ -18,12 +18,16 @@ namespace mrslam::slam {
 // turn (rad, in [0, pi/2]) between its direction and that of a line with an end point
 // within `max_gap` (m) of one of its own, counting only turns in [min_turn, max_turn]; 0
 // where there is none. The band leaves out corners, and the multiple fit's exactly
-// parallel pieces of one wall.
+// parallel pieces of one wall. Every extracted line counts as a neighbour, short ones too
+// (a tight curve is cut into short chords): clutter meeting a wall's end at a few degrees
+// makes that wall a chord as well.
 std::vector<double> ChordTurns(const std::vector<LineFeature>& lines, double max_gap,
                                double min_turn, double max_turn);
 
-// Whether an end of `line` (laser frame) lies within 2.5 beams of the first or last beam of
-// `scan`; false without a scan.
+// Whether an end of `line` (laser frame) lies within kViewEdgeBeams beams of the first or
+// last beam of `scan`; false without a scan. The beam at the edge may miss the wall and a
+// neighbour catch it, hence more than one.
+constexpr double kViewEdgeBeams = 2.5;
 bool EndsAtEdgeOfView(const LineFeature& line, const LaserScan* scan);
 
 }  // namespace mrslam::slam

@@ -156,22 +156,22 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
           : std::vector<double>(lines.lines.size(), 0.0);
   for (size_t k = 0; k < lines.lines.size(); ++k) {
     const LineFeature& f = lines.lines[k];
-    const double line_var_theta = chord_turns[k] > 0.0 && EndsAtEdgeOfView(f, scan)
-                                      ? var_theta + view_cut_sigma * view_cut_sigma
-                                      : var_theta;
     LineMeasurement noise_only;
     noise_only.line = CanonicalLine(f.rho, f.theta);
-    noise_only.covariance << var_rho, 0.0, 0.0, line_var_theta;
+    noise_only.covariance << var_rho, 0.0, 0.0, var_theta;
     if (options_.line_noise_about_midpoint()) {
       // Offset dw and turn da about the segment's midpoint (fastslam_options.proto), moved
       // to the foot point: rho' = rho + dw + t da, theta' = theta + da, for the midpoint at
       // t along the line.
       const double t = AlongLine(noise_only.line, 0.5 * (f.first_point + f.last_point));
-      noise_only.covariance << var_rho + t * t * line_var_theta, t * line_var_theta,
-          t * line_var_theta, line_var_theta;
+      noise_only.covariance << var_rho + t * t * var_theta, t * var_theta, t * var_theta, var_theta;
     }
     LineMeasurement in_laser = noise_only;
     in_laser.covariance = f.covariance + noise_only.covariance;
+    if (chord_turns[k] > 0.0 && EndsAtEdgeOfView(f, scan)) {
+      // Heading only, about the foot point, and not model noise (line_noise_ leaves it out).
+      in_laser.covariance(1, 1) += view_cut_sigma * view_cut_sigma;
+    }
     in_laser.first_point = f.first_point;
     in_laser.last_point = f.last_point;
     if (!std::isfinite(in_laser.line.rho) || !std::isfinite(in_laser.line.theta) ||

@@ -590,9 +590,12 @@ TEST_F(FastSlamTest, LineNoiseAboutTheMidpointCarriesTheLeverArm) {
 
 TEST_F(FastSlamTest, AChordOfACurveThatTheViewCutsGetsHeadingNoise) {
   // Two chords of a curve on the right, meeting end to end at a turn of 5.7 deg, the first
-  // from beside the robot (the first beam, -90 deg); and a wall ahead, on its own.
-  const std::vector<Wall> walls = {
-      {{0.0, -1.5}, {3.0, -1.2}}, {{3.0, -1.2}, {6.0, -0.6}}, {{8.0, -3.0}, {8.0, 3.0}}};
+  // from beside the robot (the first beam, -90 deg); a wall ahead, on its own; and a
+  // straight wall on the left from beside the robot (the last beam, +90 deg), on its own.
+  const std::vector<Wall> walls = {{{0.0, -1.5}, {3.0, -1.2}},
+                                   {{3.0, -1.2}, {6.0, -0.6}},
+                                   {{8.0, -3.0}, {8.0, 3.0}},
+                                   {{3.0, 1.5}, {0.0, 1.5}}};
   const double var_theta = std::pow(DegToRad(options_.line_sigma_theta_deg()), 2) + 1e-5;
   for (double cut_sigma_deg : {0.0, 20.0}) {
     options_.mutable_curve_chords()->set_view_cut_sigma_theta_deg(cut_sigma_deg);
@@ -600,18 +603,22 @@ TEST_F(FastSlamTest, AChordOfACurveThatTheViewCutsGetsHeadingNoise) {
     slam->Initialize(Time::FromSeconds(0), Pose2D());
     const LaserScan scan = ScanWalls(walls, Pose2D(), Time::FromSeconds(0));
     slam->Update(SeeWalls(walls, Pose2D(), Time::FromSeconds(0)), &scan);
-    ASSERT_EQ(slam->particle_map(0).num_alive(), 3u);
+    ASSERT_EQ(slam->particle_map(0).num_alive(), 4u);
     // New landmarks carry the measurements' covariances (the robot at the origin).
+    const LandmarkStore& map = slam->particle_map(0);
     const double cut = std::pow(DegToRad(cut_sigma_deg), 2);
-    EXPECT_NEAR(slam->particle_map(0).at(0).covariance(1, 1), var_theta + cut, 1e-6);
-    EXPECT_NEAR(slam->particle_map(0).at(1).covariance(1, 1), var_theta, 1e-6);  // not cut
-    EXPECT_NEAR(slam->particle_map(0).at(2).covariance(1, 1), var_theta, 1e-6);  // no chord
-    // Without the raw scan nothing tells where the view ends.
-    auto lines_only = Make(FastSlamOptions::FASTSLAM2, 1);
-    lines_only->Initialize(Time::FromSeconds(0), Pose2D());
-    lines_only->Update(SeeWalls(walls, Pose2D(), Time::FromSeconds(0)));
-    EXPECT_NEAR(lines_only->particle_map(0).at(0).covariance(1, 1), var_theta, 1e-6);
+    EXPECT_NEAR(map.at(0).covariance(1, 1), var_theta + cut, 1e-6);
+    EXPECT_NEAR(map.at(0).covariance(0, 0), map.at(3).covariance(0, 0), 1e-4)
+        << "the offset keeps its noise (up to the drawn pose's lever arm)";
+    EXPECT_NEAR(map.at(1).covariance(1, 1), var_theta, 1e-6);  // a chord the view does not cut
+    EXPECT_NEAR(map.at(2).covariance(1, 1), var_theta, 1e-6);  // no chord, not cut
+    EXPECT_NEAR(map.at(3).covariance(1, 1), var_theta, 1e-6);  // cut, but no chord
   }
+  // Without the raw scan nothing tells where the view ends.
+  auto lines_only = Make(FastSlamOptions::FASTSLAM2, 1);
+  lines_only->Initialize(Time::FromSeconds(0), Pose2D());
+  lines_only->Update(SeeWalls(walls, Pose2D(), Time::FromSeconds(0)));
+  EXPECT_NEAR(lines_only->particle_map(0).at(0).covariance(1, 1), var_theta, 1e-6);
 }
 
 // Twenty steps of 1 s, each 0.1 m along an arc turning 0.02 rad, through kRoom from the
