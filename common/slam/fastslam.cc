@@ -149,8 +149,9 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
   model_noise_.clear();
   const CurveChordOptions& chords = options_.curve_chords();
   const double view_cut_sigma = DegToRad(chords.view_cut_sigma_theta_deg());
+  // Without the raw scan nothing tells where the view ends, so no chord is cut.
   const std::vector<double> chord_turns =
-      view_cut_sigma > 0.0
+      view_cut_sigma > 0.0 && scan != nullptr
           ? ChordTurns(lines.lines, chords.max_gap_m(), DegToRad(chords.min_turn_deg()),
                        DegToRad(chords.max_turn_deg()))
           : std::vector<double>(lines.lines.size(), 0.0);

@@ -5,25 +5,14 @@
 #include <cmath>
 
 #include "common/geometry/angle.h"
+#include "tests/support/wall_world.h"
 
 namespace mrslam::slam {
 namespace {
 
-// A segment from a to b, with the (rho, theta) of the infinite line through them.
+// A segment from a to b as the laser at the origin sees it (tests/support/wall_world.h).
 LineFeature Segment(Eigen::Vector2d a, Eigen::Vector2d b) {
-  LineFeature f;
-  const Eigen::Vector2d d = (b - a).normalized();
-  Eigen::Vector2d normal(-d.y(), d.x());
-  double rho = normal.dot(a);
-  if (rho < 0.0) {
-    normal = -normal;
-    rho = -rho;
-  }
-  f.rho = rho;
-  f.theta = std::atan2(normal.y(), normal.x());
-  f.first_point = a;
-  f.last_point = b;
-  return f;
+  return testing::SeeWalls({{a, b}}, Pose2D(), Time()).lines.front();
 }
 
 constexpr double kGap = 0.2;
@@ -67,7 +56,7 @@ TEST(CurveChordsTest, ALineTakesTheLargestTurnOfItsNeighboursInTheBand) {
 
 TEST(CurveChordsTest, ALineEndingAtTheFirstOrLastBeamIsCutByTheView) {
   LaserScan scan;
-  scan.angle_min = -M_PI / 2.0;
+  scan.angle_min = -kPi / 2.0;
   scan.angle_increment = DegToRad(1.0);
   scan.ranges.assign(181, 5.0f);  // -90 to +90 deg
   // Beside the robot on the right (-90 deg), on the left (+90 deg), and ahead.
@@ -80,7 +69,7 @@ TEST(CurveChordsTest, ALineEndingAtTheFirstOrLastBeamIsCutByTheView) {
       EndsAtEdgeOfView(Segment({2 * std::cos(inside), 2 * std::sin(inside)}, {3, 0}), &scan));
   EXPECT_FALSE(EndsAtEdgeOfView(Segment({0.0, -1.5}, {3, -1.2}), nullptr));
   // A scan that runs the other way round has the same edges.
-  scan.angle_min = M_PI / 2.0;
+  scan.angle_min = kPi / 2.0;
   scan.angle_increment = -DegToRad(1.0);
   EXPECT_TRUE(EndsAtEdgeOfView(Segment({0.0, -1.5}, {3, -1.2}), &scan));
   EXPECT_FALSE(EndsAtEdgeOfView(Segment({3, -1}, {3, 1}), &scan));
