@@ -40,13 +40,18 @@ std::vector<double> ChordTurns(const std::vector<LineFeature>& lines, double max
 
 bool EndsAtEdgeOfView(const LineFeature& line, const LaserScan* scan) {
   if (scan == nullptr || scan->ranges.size() < 2) return false;
-  const double first = scan->angle_min;
-  const double last = first + scan->angle_increment * static_cast<double>(scan->ranges.size() - 1);
-  const double low = std::min(first, last), high = std::max(first, last);
-  const double margin = kViewEdgeBeams * std::abs(scan->angle_increment);
+  const double step = std::abs(scan->angle_increment);
+  const double span = step * static_cast<double>(scan->ranges.size() - 1);
+  // A laser that sees all round has no edge: its first and last beams are neighbours.
+  if (!(2.0 * kPi - span > 1.5 * step)) return false;
+  // Bearings from the low edge of the view, in [0, 2 pi): no wrap wherever the view lies.
+  const double low = scan->angle_increment >= 0.0 ? scan->angle_min : scan->angle_min - span;
+  const double margin = kViewEdgeBeams * step;
   for (const Eigen::Vector2d& p : {line.first_point, line.last_point}) {
-    const double bearing = std::atan2(p.y(), p.x());
-    if (bearing < low + margin || bearing > high - margin) return true;
+    double from_low = std::fmod(std::atan2(p.y(), p.x()) - low, 2.0 * kPi);
+    if (from_low < 0.0) from_low += 2.0 * kPi;
+    // A point in the blind sector (behind the laser) counts as at an edge.
+    if (from_low < margin || from_low > span - margin) return true;
   }
   return false;
 }

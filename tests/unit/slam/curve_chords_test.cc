@@ -75,5 +75,26 @@ TEST(CurveChordsTest, ALineEndingAtTheFirstOrLastBeamIsCutByTheView) {
   EXPECT_FALSE(EndsAtEdgeOfView(Segment({3, -1}, {3, 1}), &scan));
 }
 
+TEST(CurveChordsTest, TheViewsEdgesHoldWhereverTheViewLiesAndALaserThatSeesAllRoundHasNone) {
+  const auto at = [](double bearing_deg, double range) {
+    return Eigen::Vector2d(range * std::cos(DegToRad(bearing_deg)),
+                           range * std::sin(DegToRad(bearing_deg)));
+  };
+  // 271 beams at 1 deg from 0 deg: the view runs from 0 to 270 deg, through 180 deg, where
+  // the bearing wraps.
+  LaserScan scan;
+  scan.angle_min = 0.0;
+  scan.angle_increment = DegToRad(1.0);
+  scan.ranges.assign(271, 5.0f);
+  EXPECT_FALSE(EndsAtEdgeOfView(Segment(at(150, 3), at(200, 3)), &scan));
+  EXPECT_TRUE(EndsAtEdgeOfView(Segment(at(200, 3), at(269, 3)), &scan));
+  EXPECT_TRUE(EndsAtEdgeOfView(Segment(at(1, 3), at(40, 3)), &scan));
+  // 360 beams at 1 deg: the first and the last beam are neighbours, so nothing is cut.
+  scan.angle_min = -kPi;
+  scan.ranges.assign(360, 5.0f);
+  EXPECT_FALSE(EndsAtEdgeOfView(Segment(at(170, 3), at(-170, 3)), &scan));
+  EXPECT_FALSE(EndsAtEdgeOfView(Segment(at(-179, 3), at(-150, 3)), &scan));
+}
+
 }  // namespace
 }  // namespace mrslam::slam
