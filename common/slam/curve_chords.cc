@@ -41,6 +41,7 @@ std::vector<double> ChordTurns(const std::vector<LineFeature>& lines, double max
 bool EndsAtEdgeOfView(const LineFeature& line, const LaserScan* scan) {
   if (scan == nullptr || scan->ranges.size() < 2) return false;
   const double step = std::abs(scan->angle_increment);
+  if (!(step > 0.0)) return false;  // no bearings, no edges
   const double span = step * static_cast<double>(scan->ranges.size() - 1);
   // A laser that sees all round has no edge: its first and last beams are neighbours.
   if (!(2.0 * kPi - span > 1.5 * step)) return false;

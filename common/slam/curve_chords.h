@@ -25,9 +25,9 @@ std::vector<double> ChordTurns(const std::vector<LineFeature>& lines, double max
                                double min_turn, double max_turn);
 
 // Whether an end of `line` (laser frame) lies within kViewEdgeBeams beams of the first or
-// last beam of `scan`; false without a scan, and for a laser that sees all round (its
-// first and last beams are neighbours). The beam at the edge may miss the wall and a
-// neighbour catch it, hence more than one.
+// last beam of `scan`; false without a scan or bearings, and for a laser that sees all
+// round (its first and last beams are neighbours). The beam at the edge may miss the wall
+// and a neighbour catch it, hence more than one.
 constexpr double kViewEdgeBeams = 2.5;
 bool EndsAtEdgeOfView(const LineFeature& line, const LaserScan* scan);
 

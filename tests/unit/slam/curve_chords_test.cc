@@ -94,6 +94,9 @@ TEST(CurveChordsTest, TheViewsEdgesHoldWhereverTheViewLiesAndALaserThatSeesAllRo
   scan.ranges.assign(360, 5.0f);
   EXPECT_FALSE(EndsAtEdgeOfView(Segment(at(170, 3), at(-170, 3)), &scan));
   EXPECT_FALSE(EndsAtEdgeOfView(Segment(at(-179, 3), at(-150, 3)), &scan));
+  // A scan without bearings has no edges either.
+  scan.angle_increment = 0.0;
+  EXPECT_FALSE(EndsAtEdgeOfView(Segment(at(-179, 3), at(-150, 3)), &scan));
 }
 
 }  // namespace
