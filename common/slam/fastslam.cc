@@ -419,8 +419,11 @@ void FastSlam::UpdateParticleMap(const std::vector<LineMeasurement>& measurement
     const LineLandmark& landmark = own_map.at(slot);
     if (!InView(landmark, view, limits)) continue;
     // Negative information: a wall this particle's map puts in view that no line matched
-    // speaks against the particle's pose, in proportion to how sure the map is of it.
-    outcome->log_weight +=
+    // speaks against the particle's pose, in proportion to how sure the map is of it; the
+    // more so for a wall it comes back to (revisit_miss_after_m).
+    const double revisit = options_.revisit_miss_after_m();
+    const bool revisited = revisit > 0.0 && odometer_ - landmark.updated_at_m >= revisit;
+    (revisited ? outcome->revisit_log_weight : outcome->log_weight) +=
         options_.missed_landmark_log_weight() * Sigmoid(landmark.existence_log_odds);
     LineLandmark* mutable_landmark = own_map.Mutable(slot);
     ++mutable_landmark->misses;
@@ -541,7 +544,8 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   result.new_landmarks = best_outcome.added;
   result.removed_landmarks = best_outcome.removed;
   for (size_t k = 0; k < particles_.size(); ++k) {
-    particles_[k].log_weight += options_.weight_exponent() * outcomes_[k].log_weight;
+    particles_[k].log_weight += options_.weight_exponent() * outcomes_[k].log_weight +
+                                options_.revisit_miss_exponent() * outcomes_[k].revisit_log_weight;
   }
   delta_ = Pose2D();
   delta_covariance_.setZero();

@@ -177,6 +177,8 @@ class FastSlam {
     int added = 0;
     int removed = 0;
     double log_weight = 0.0;  // this scan's, before options_.weight_exponent()
+    // The misses of walls last updated far back, before options_.revisit_miss_exponent().
+    double revisit_log_weight = 0.0;
   };
 
   FastSlam(const FastSlamOptions& options, const LineMap* known_map);

@@ -443,6 +443,17 @@ TEST_F(FastSlamTest, AWallInViewThatNoLineMatchesCountsAgainstTheParticle) {
   EXPECT_NEAR(weight_gap(-3.0, 1.0, &east_log_odds) - without, miss, 1e-9);
   const double tempered_without = weight_gap(0.0, 0.5, &east_log_odds);
   EXPECT_NEAR(weight_gap(-3.0, 0.5, &east_log_odds) - tempered_without, 0.5 * miss, 1e-9);
+
+  // The east wall was last updated 0.1 m of travel before the miss. Counted as a revisit
+  // from 0.05 m on, the miss takes revisit_miss_exponent (0.2) instead of the weight
+  // exponent (0.5); from 1 m on it is not a revisit yet. The matched walls are tempered
+  // either way.
+  options_.set_revisit_miss_exponent(0.2);
+  options_.set_revisit_miss_after_m(0.05);
+  EXPECT_NEAR(weight_gap(-3.0, 0.5, &east_log_odds) - tempered_without, 0.2 * miss, 1e-9);
+  EXPECT_NEAR(weight_gap(0.0, 0.5, &east_log_odds), tempered_without, 1e-12);
+  options_.set_revisit_miss_after_m(1.0);
+  EXPECT_NEAR(weight_gap(-3.0, 0.5, &east_log_odds) - tempered_without, 0.5 * miss, 1e-9);
 }
 
 TEST_F(FastSlamTest, PathsMeetAtTheStartUntilAResampleJoinsThem) {
