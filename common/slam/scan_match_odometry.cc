@@ -41,10 +41,30 @@ std::optional<ScanMatch> ScanMatchOdometry::Match(const ScanPoints& points, cons
   if (options_.submap_gate_chi2() > 0.0 &&
       change.dot(first->covariance.inverse() * change) > options_.submap_gate_chi2()) {
     ++stats_.submap_disagreements;
-    return first;
+    return OnDisagreement(*first, *refined, change);
   }
   ++stats_.submap_matches;
   return refined;
+}
+
+ScanMatch ScanMatchOdometry::OnDisagreement(const ScanMatch& first, const ScanMatch& refined,
+                                            const Eigen::Vector3d& change) const {
+  ScanMatch taken = first;
+  switch (options_.submap_disagreement()) {
+    case ScanMatchOptions::PREVIOUS_SCAN:
+      break;
+    case ScanMatchOptions::PREVIOUS_SCAN_WIDENED:
+      taken.covariance += change * change.transpose();
+      break;
+    case ScanMatchOptions::EVEN_MIXTURE: {
+      const Eigen::Vector3d mid = first.base_from_current.vector() + 0.5 * change;
+      taken.base_from_current = Pose2D(mid.x(), mid.y(), WrapAngle(mid.z()));
+      taken.covariance =
+          0.5 * (first.covariance + refined.covariance) + 0.25 * change * change.transpose();
+      break;
+    }
+  }
+  return taken;
 }
 
 bool ScanMatchOdometry::Refine(const std::optional<ScanPoints>& points,

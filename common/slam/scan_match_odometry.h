@@ -72,6 +72,9 @@ class ScanMatchOdometry {
   bool UsesSubmap() const { return options_.submap_scans() > 1; }
   std::optional<ScanMatch> Match(const ScanPoints& points, const Pose2D& delta,
                                  const Eigen::Matrix3d& prior);
+  // The match taken when the submap's moved `change` past the gate from the first's.
+  ScanMatch OnDisagreement(const ScanMatch& first, const ScanMatch& refined,
+                           const Eigen::Vector3d& change) const;
   void UpdateKeyframe(const std::optional<ScanPoints>& points, bool matched, const Pose2D& delta);
   void UpdateSubmap(const std::optional<ScanPoints>& points, bool matched, const Pose2D& delta);
 

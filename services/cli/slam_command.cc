@@ -266,12 +266,23 @@ void PrintSummary(const EstimatorOptions& options, const SlamEstimator& estimato
                  static_cast<unsigned long long>(filter.stats().scan_match.refusals),
                  static_cast<unsigned long long>(filter.stats().scan_match.odometry_rejections));
     if (fastslam.scan_match().submap_scans() > 1) {
+      const char* taken = "the previous scan's match stood";
+      switch (fastslam.scan_match().submap_disagreement()) {
+        case ScanMatchOptions::PREVIOUS_SCAN:
+          break;
+        case ScanMatchOptions::PREVIOUS_SCAN_WIDENED:
+          taken = "the previous scan's match stood, widened to hold the submap's";
+          break;
+        case ScanMatchOptions::EVEN_MIXTURE:
+          taken = "the two matches' even mixture was taken";
+          break;
+      }
       std::fprintf(stderr,
                    "mrslam slam: the local submap refined %llu of those matches; %llu times "
-                   "it disagreed with the previous scan, whose match stood\n",
+                   "it disagreed with the previous scan, and %s\n",
                    static_cast<unsigned long long>(filter.stats().scan_match.submap_matches),
-                   static_cast<unsigned long long>(
-                       filter.stats().scan_match.submap_disagreements));
+                   static_cast<unsigned long long>(filter.stats().scan_match.submap_disagreements),
+                   taken);
     }
   }
   if (fastslam.line_noise_adaptation().enabled()) {

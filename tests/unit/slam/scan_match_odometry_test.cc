@@ -135,5 +135,47 @@ TEST_F(ScanMatchOdometryTest, WhereTheSubmapDisagreesThePreviousScansMatchStands
   EXPECT_EQ(with_submap.stats().submap_disagreements, 6u);
 }
 
+TEST_F(ScanMatchOdometryTest, WhereTheSubmapDisagreesAnEvenMixtureTakesTheMiddle) {
+  // Three odometers fed the same scans: one that always takes the submap's match, one that
+  // always keeps the previous scan's (a gate nothing passes), and the mixture with that
+  // gate. The first two scans leave all three alike (the submap has one scan); at the third
+  // the mixture takes the middle of the other two, and a covariance that holds both.
+  ScanMatchOptions always_submap = options_;
+  always_submap.set_submap_scans(4);
+  always_submap.set_submap_spacing_m(0.15);
+  ScanMatchOptions never_submap = always_submap;
+  never_submap.set_submap_gate_chi2(1e-12);
+  ScanMatchOptions mixture = never_submap;
+  mixture.set_submap_disagreement(ScanMatchOptions::EVEN_MIXTURE);
+  std::vector<ScanMatchOdometry> odometers = {ScanMatchOdometry(always_submap),
+                                              ScanMatchOdometry(never_submap),
+                                              ScanMatchOdometry(mixture)};
+  std::vector<StampedOffset> pending;
+  Pose2D truth(-2.0, -1.0, 0.0);
+  const Pose2D motion(0.2, 0.02, DegToRad(-2.0));
+  std::vector<Pose2D> delta(3);
+  std::vector<Eigen::Matrix3d> covariance(3);
+  for (int step = 0; step < 3; ++step) {
+    if (step > 0) truth = truth * motion;
+    for (int k = 0; k < 3; ++k) {
+      delta[k] = motion * Pose2D(0.03, 0.01, DegToRad(0.5));
+      covariance[k] = prior_;
+      odometers[k].Refine(PointsAt(truth), prior_, Time(), Time(), &delta[k], &covariance[k],
+                          &pending);
+    }
+  }
+  EXPECT_EQ(odometers[0].stats().submap_matches, 1u);
+  EXPECT_EQ(odometers[2].stats().submap_disagreements, 1u);
+  const Eigen::Vector3d change = PoseInnovation(delta[0].vector(), delta[1]);
+  ASSERT_GT(change.norm(), 1e-5);  // the two matches differ, if only a little
+  const Eigen::Vector3d middle = delta[1].vector() + 0.5 * change;
+  EXPECT_NEAR(delta[2].x, middle.x(), 1e-12);
+  EXPECT_NEAR(delta[2].y, middle.y(), 1e-12);
+  EXPECT_NEAR(delta[2].theta, middle.z(), 1e-12);
+  const Eigen::Matrix3d expected =
+      0.5 * (covariance[0] + covariance[1]) + 0.25 * change * change.transpose();
+  EXPECT_TRUE(covariance[2].isApprox(expected, 1e-12));
+}
+
 }  // namespace
 }  // namespace mrslam::slam
