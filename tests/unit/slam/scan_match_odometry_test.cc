@@ -136,10 +136,11 @@ TEST_F(ScanMatchOdometryTest, WhereTheSubmapDisagreesThePreviousScansMatchStands
 }
 
 TEST_F(ScanMatchOdometryTest, WhereTheSubmapDisagreesAnEvenMixtureTakesTheMiddle) {
-  // Three odometers fed the same scans: one that always takes the submap's match, one that
-  // always keeps the previous scan's (a gate nothing passes), and the mixture with that
-  // gate. The first two scans leave all three alike (the submap has one scan); at the third
-  // the mixture takes the middle of the other two, and a covariance that holds both.
+  // Four odometers fed the same scans: one that always takes the submap's match, one that
+  // always keeps the previous scan's (a gate nothing passes), and the mixture and the
+  // widened previous scan's with that gate. The first two scans leave all four alike (the
+  // submap has one scan); at the third the mixture takes the middle of the first two, and
+  // a covariance that holds both, and the widened one the previous scan's pose.
   ScanMatchOptions always_submap = options_;
   always_submap.set_submap_scans(4);
   always_submap.set_submap_spacing_m(0.15);
@@ -147,17 +148,19 @@ TEST_F(ScanMatchOdometryTest, WhereTheSubmapDisagreesAnEvenMixtureTakesTheMiddle
   never_submap.set_submap_gate_chi2(1e-12);
   ScanMatchOptions mixture = never_submap;
   mixture.set_submap_disagreement(ScanMatchOptions::EVEN_MIXTURE);
-  std::vector<ScanMatchOdometry> odometers = {ScanMatchOdometry(always_submap),
-                                              ScanMatchOdometry(never_submap),
-                                              ScanMatchOdometry(mixture)};
+  ScanMatchOptions widened = never_submap;
+  widened.set_submap_disagreement(ScanMatchOptions::PREVIOUS_SCAN_WIDENED);
+  std::vector<ScanMatchOdometry> odometers = {
+      ScanMatchOdometry(always_submap), ScanMatchOdometry(never_submap), ScanMatchOdometry(mixture),
+      ScanMatchOdometry(widened)};
   std::vector<StampedOffset> pending;
   Pose2D truth(-2.0, -1.0, 0.0);
   const Pose2D motion(0.2, 0.02, DegToRad(-2.0));
-  std::vector<Pose2D> delta(3);
-  std::vector<Eigen::Matrix3d> covariance(3);
+  std::vector<Pose2D> delta(4);
+  std::vector<Eigen::Matrix3d> covariance(4);
   for (int step = 0; step < 3; ++step) {
     if (step > 0) truth = truth * motion;
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 4; ++k) {
       delta[k] = motion * Pose2D(0.03, 0.01, DegToRad(0.5));
       covariance[k] = prior_;
       odometers[k].Refine(PointsAt(truth), prior_, Time(), Time(), &delta[k], &covariance[k],
@@ -175,6 +178,8 @@ TEST_F(ScanMatchOdometryTest, WhereTheSubmapDisagreesAnEvenMixtureTakesTheMiddle
   const Eigen::Matrix3d expected =
       0.5 * (covariance[0] + covariance[1]) + 0.25 * change * change.transpose();
   EXPECT_TRUE(covariance[2].isApprox(expected, 1e-12));
+  EXPECT_EQ(delta[3].vector(), delta[1].vector());
+  EXPECT_TRUE(covariance[3].isApprox(covariance[1] + change * change.transpose(), 1e-12));
 }
 
 }  // namespace
