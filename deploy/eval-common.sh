@@ -1,4 +1,5 @@
-# Sourced by the evaluation scripts (live_eval.sh, eval-suite.sh, multirate-study.sh), from
+# Sourced by the evaluation scripts (live_eval.sh, eval-suite.sh, multirate-study.sh,
+# protocol.sh), from
 # the repository root: what they all do the same way.
 
 # Installs the packages and builds the tools and services the evaluations run.
@@ -13,4 +14,11 @@ build_eval_binaries() {
 # the binaries.
 ate_of() {
   "$bin/mrslam" eval --trajectory "$1" --truth "$2" 2>/dev/null | awk '$1 == "ate_rmse_m" { print $2 }'
+}
+
+# The relations error (translation, m) of trajectory $1 against the relations file $2, empty
+# if none; further arguments go to `mrslam eval` (--sensor-mount for fr079).
+relations_of() {
+  "$bin/mrslam" eval --trajectory "$1" --relations "$2" "${@:3}" 2>/dev/null |
+    awk '$1 == "translation_m" { print $2 }'
 }

@@ -84,10 +84,6 @@ mkdir -p "$out"
 rows=$out/rows.txt
 : >"$rows"
 
-relations_of() {
-  "$bin/mrslam" eval --trajectory "$1" --relations "$2" "${@:3}" 2>/dev/null |
-    awk '$1 == "translation_m" { print $2 }'
-}
 # The per-seed services and offline figures from a live_eval.sh run: columns 2 and 3 of its
 # rows that start with a seed.
 live_figures() {

@@ -25,3 +25,8 @@ set_tests_properties(eval_suite PROPERTIES LABELS "system" TIMEOUT 240)
 add_test(NAME multirate_study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multirate_study_test.sh
   ${PROJECT_BINARY_DIR}/bin 159 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(multirate_study PROPERTIES LABELS "system" TIMEOUT 240)
+
+# deploy/protocol.sh (choosing a setting) on two tuning worlds and one validation world.
+add_test(NAME protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/protocol_test.sh ${PROJECT_BINARY_DIR}/bin
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(protocol PROPERTIES LABELS "system" TIMEOUT 180)
