@@ -1,6 +1,5 @@
 # Sourced by the evaluation scripts (live_eval.sh, eval-suite.sh, multirate-study.sh,
-# protocol.sh), from
-# the repository root: what they all do the same way.
+# protocol.sh), from the repository root: what they all do the same way.
 
 # Installs the packages and builds the tools and services the evaluations run.
 build_eval_binaries() {

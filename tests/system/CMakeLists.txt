@@ -26,7 +26,8 @@ add_test(NAME multirate_study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multirate_stud
   ${PROJECT_BINARY_DIR}/bin 159 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(multirate_study PROPERTIES LABELS "system" TIMEOUT 240)
 
-# deploy/protocol.sh (choosing a setting) on two tuning worlds and one validation world.
+# deploy/protocol.sh (choosing a setting): every branch of its rule on a stand-in mrslam,
+# then once on the real binary.
 add_test(NAME protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/protocol_test.sh ${PROJECT_BINARY_DIR}/bin
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(protocol PROPERTIES LABELS "system" TIMEOUT 180)
