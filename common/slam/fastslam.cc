@@ -138,6 +138,16 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
   time_ = to;
 }
 
+double FastSlam::EndPointHeadingVariance(const LineFeature& line) const {
+  const double sigma_end = options_.line_sigma_end_m();
+  if (!(sigma_end > 0.0)) return 0.0;
+  // A segment shorter than this is left out anyway (min_line_length_m); the floor only
+  // keeps a degenerate one finite.
+  constexpr double kShortestLength = 0.1;
+  const double length = std::max(kShortestLength, (line.last_point - line.first_point).norm());
+  return 2.0 * (sigma_end / length) * (sigma_end / length);
+}
+
 std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
                                                         const LaserScan* scan) {
   const double sigma_rho = line_noise_.sigma_rho();
@@ -169,6 +179,7 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
     }
     LineMeasurement in_laser = noise_only;
     in_laser.covariance = f.covariance + noise_only.covariance;
+    in_laser.covariance(1, 1) += EndPointHeadingVariance(f);
     if (chord_turns[k] > 0.0 && EndsAtEdgeOfView(f, scan)) {
       // Heading only, about the foot point, and not model noise (line_noise_ leaves it out).
       in_laser.covariance(1, 1) += view_cut_sigma * view_cut_sigma;

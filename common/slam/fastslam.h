@@ -184,9 +184,12 @@ class FastSlam {
   FastSlam(const FastSlamOptions& options, const LineMap* known_map);
 
   // The scan's lines in the robot frame with the model noise added (more heading noise for
-  // a curve's chord that the edge of `scan`'s view cuts: curve_chords); the model noise's
-  // own part of each one's covariance goes to model_noise_ (for line_noise_).
+  // a short segment, line_sigma_end_m, and for a curve's chord that the edge of `scan`'s
+  // view cuts, curve_chords); the model noise's own part of each one's covariance goes to
+  // model_noise_ (for line_noise_, which leaves those two out).
   std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines, const LaserScan* scan);
+  // The heading variance (rad^2) that line_sigma_end_m adds to `line` for its length.
+  double EndPointHeadingVariance(const LineFeature& line) const;
   // The previous best particle's matched lines tell line_noise_ how large the model noise
   // is: their innovation covariance `prior_part` (H_x Sigma H_x^T, zero for a drawn pose)
   // plus the landmark-and-noise term, less the model noise.

@@ -632,6 +632,23 @@ TEST_F(FastSlamTest, AChordOfACurveThatTheViewCutsGetsHeadingNoise) {
   EXPECT_NEAR(lines_only->particle_map(0).at(0).covariance(1, 1), var_theta, 1e-6);
 }
 
+TEST_F(FastSlamTest, AShortSegmentGetsMoreHeadingNoiseThanALongOne) {
+  // Walls 1 m and 4 m long, apart and on their own (no chords).
+  const std::vector<Wall> walls = {{{3.0, -2.0}, {3.0, -1.0}}, {{-2.0, 2.0}, {2.0, 2.0}}};
+  const double var_theta = std::pow(DegToRad(options_.line_sigma_theta_deg()), 2) + 1e-5;
+  for (double sigma_end : {0.0, 0.03}) {
+    options_.set_line_sigma_end_m(sigma_end);
+    auto slam = Make(FastSlamOptions::FASTSLAM2, 1);
+    slam->Initialize(Time::FromSeconds(0), Pose2D());
+    slam->Update(SeeWalls(walls, Pose2D(), Time::FromSeconds(0)));
+    const LandmarkStore& map = slam->particle_map(0);
+    ASSERT_EQ(map.num_alive(), 2u);
+    // New landmarks carry the measurements' covariances (the robot at the origin).
+    EXPECT_NEAR(map.at(0).covariance(1, 1), var_theta + 2.0 * std::pow(sigma_end / 1.0, 2), 1e-6);
+    EXPECT_NEAR(map.at(1).covariance(1, 1), var_theta + 2.0 * std::pow(sigma_end / 4.0, 2), 1e-6);
+  }
+}
+
 // Twenty steps of 1 s, each 0.1 m along an arc turning 0.02 rad, through kRoom from the
 // origin (where the filter must have been initialized), the walls seen at the start and
 // after every step; check(result) for each update. Returns the final true pose.
