@@ -16,8 +16,15 @@ ate_of() {
 }
 
 # The relations error (translation, m) of trajectory $1 against the relations file $2, empty
-# if none; further arguments go to `mrslam eval` (--sensor-mount for fr079).
+# if none; further arguments go to `mrslam eval` (log_eval_args).
 relations_of() {
   "$bin/mrslam" eval --trajectory "$1" --relations "$2" "${@:3}" 2>/dev/null |
     awk '$1 == "translation_m" { print $2 }'
+}
+
+# The `mrslam eval` arguments public log $1 needs, one per line: fr079's relations are in the
+# frame of its laser, 0.04 m ahead of the robot's centre (README, the relations row), the
+# others' in the robot's. One place, so that every evaluation scores a log the same way.
+log_eval_args() {
+  if [[ $1 == fr079 ]]; then printf '%s\n' --sensor-mount 0.04 0 0; fi
 }

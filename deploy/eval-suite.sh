@@ -123,7 +123,8 @@ run_world() {
 }
 
 run_log() {
-  local name=$1 what=$2; shift 2
+  local name=$1 what=$2 extra=()
+  mapfile -t extra < <(log_eval_args "$name")
   local log=$logs/$name.clf relations=$logs/$name.relations dir=$out/log.$name
   [[ -f "$log" && -f "$relations" ]] || { echo "eval-suite.sh: no $log or $relations: left out" >&2; return 0; }
   mkdir -p "$dir"
@@ -132,12 +133,12 @@ run_log() {
     "$bin/mrslam" slam --log "$log" --config deploy/config/fastslam.pbtxt --seed "$seed" \
       "${overrides[@]}" --quiet --trajectory "$dir/offline.$seed.txt" >"$dir/slam.$seed.log" 2>&1 || true
     local v
-    v=$(relations_of "$dir/offline.$seed.txt" "$relations" "$@"); values+=("${v:-nan}")
+    v=$(relations_of "$dir/offline.$seed.txt" "$relations" "${extra[@]}"); values+=("${v:-nan}")
   done
   printf '%s relations offline %s\t%s\n' "$name" "${values[*]}" "$what" >>"$rows"
   if [[ $services -eq 1 ]]; then
     deploy/live_eval.sh "$log" --relations "$relations" --seeds "$log_seeds" --rate "$rate" \
-      --domain "$domain" --out "$dir/live" --no-build "$@" >"$dir/live_eval.txt" 2>&1 ||
+      --domain "$domain" --out "$dir/live" --no-build "${extra[@]}" >"$dir/live_eval.txt" 2>&1 ||
       echo "eval-suite.sh: live_eval.sh failed on $name ($dir/live_eval.txt)" >&2
     printf '%s relations services %s\t%s\n' "$name" "$(live_figures 2 "$dir/live_eval.txt")" \
       "$what" >>"$rows"
@@ -151,7 +152,7 @@ for ((w = first_world; w < first_world + worlds; ++w)); do
 done
 if [[ $use_logs -eq 1 ]]; then
   run_log intel "Intel Research Lab, Seattle (relations, m)"; tail -n "$((1 + services))" "$rows" | cut -f1
-  run_log fr079 "Freiburg building 079, laser frame (relations, m)" --sensor-mount 0.04 0 0
+  run_log fr079 "Freiburg building 079, laser frame (relations, m)"
   tail -n "$((1 + services))" "$rows" | cut -f1
   run_log mit-csail "MIT CSAIL building (relations, m)"; tail -n "$((1 + services))" "$rows" | cut -f1
 fi

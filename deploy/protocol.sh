@@ -135,7 +135,7 @@ run_one() {
     fi
     item=world-$item
   else
-    [[ $item == fr079 ]] && extra=(--sensor-mount 0.04 0 0)  # its relations are in the laser frame
+    mapfile -t extra < <(log_eval_args "$item")
     if "$bin/mrslam" slam --log "$logs/$item.clf" --config deploy/config/fastslam.pbtxt \
          --seed "$seed" "${args[@]}" --quiet --trajectory "$trajectory" >"$trajectory.log" 2>&1; then
       value=$(relations_of "$trajectory" "$logs/$item.relations" "${extra[@]}")
@@ -143,7 +143,7 @@ run_one() {
   fi
   echo "$config $item $seed ${value:-nan}"
 }
-export -f make_world run_one ate_of relations_of
+export -f make_world run_one ate_of relations_of log_eval_args
 
 # Runs CONFIGS on WORLDS (and the logs if the third argument is "logs"), appending to results.
 run_all() {

@@ -14,14 +14,15 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # The stand-in. ATE: world W below 1000 gives W / 100 times the setting `tuning`, a world
 # from 1000 on gives 0.02 times `validation`; a log's relations error is 0.05 times `logs`
-# (all 1 unless set). `broken=1` makes the run fail.
+# (all 1 unless set), twice that when scored with --sensor-mount (fr079's laser frame, which
+# deploy/eval-common.sh's log_eval_args gives it and only it). `broken=1` makes the run fail.
 mkdir -p "$work/fake" "$work/logs"
 cat >"$work/fake/mrslam" <<'FAKE'
 #!/usr/bin/env bash
 set -euo pipefail
 cmd=$1; shift
 declare -A set=([tuning]=1 [validation]=1 [logs]=1 [broken]=0)
-log="" out="" truth="" trajectory="" world=""
+log="" out="" truth="" trajectory="" world="" mount=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --scenario) world=${2#generated:}; shift ;;
@@ -31,6 +32,7 @@ while [[ $# -gt 0 ]]; do
     --trajectory) trajectory=$2; shift ;;
     --set) set[${2%%=*}]=${2#*=}; shift ;;
     --relations) truth=$2; shift ;;
+    --sensor-mount) mount=2; shift 3 ;;
   esac
   shift
 done
@@ -44,7 +46,8 @@ case $cmd in
       if [[ $w -lt 1000 ]]; then echo "$w ${set[tuning]}"; else echo "1 ${set[validation]}"; fi >"$trajectory"
     fi ;;
   eval)
-    if [[ $truth == *.relations ]]; then awk '{ printf "translation_m %.6f\n", 0.05 * $1 }' "$trajectory"
+    if [[ $truth == *.relations ]]; then
+      awk -v m="$mount" '{ printf "translation_m %.6f\n", 0.05 * m * $1 }' "$trajectory"
     else
       awk -v big="$(cat "$truth")" '{ printf "ate_rmse_m %.6f\n", (big < 1000 ? $1 / 100 : 0.02) * $2 }' "$trajectory"
     fi ;;
@@ -65,7 +68,7 @@ has() { grep -Eq "$2" "$work/$1" || fail "$1: no line matching '$2'"; }
 protocol ranking --candidate "tie tuning=1" --candidate "intel_worse tuning=0.5 logs=1.11" \
   --candidate "broken tuning=0.5 broken=1" --candidate "good tuning=0.9 logs=1.08" \
   --candidate "better tuning=0.8"
-has ranking '^shipped +0\.0200 / 0\.0300 m +0\.0500 \(1\.00\)'
+has ranking '^shipped +0\.0200 / 0\.0300 m +0\.0500 \(1\.00\) +0\.1000 \(1\.00\) +0\.0500 \(1\.00\)'
 has ranking '^tie +.* refused: median not lower$'
 has ranking '^intel_worse +0\.0100 / .* refused: intel \+11 %, fr079 \+11 %, mit-csail \+11 %$'
 has ranking '^broken +failed / failed m .* refused: median not lower, intel failed, fr079 failed, mit-csail failed$'
