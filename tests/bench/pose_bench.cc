@@ -39,53 +39,49 @@ std::vector<std::vector<LinePair>> PairSets(int n) {
   return sets;
 }
 
-// The article's LS: a prior is given only to pick each line's representation.
-void BM_LsPoseArticle(benchmark::State& state) {
+// Runs `estimate` on each of the sets of state.range(0) lines in turn, so that the timing is
+// of the solver on varied geometry and not of one cached case.
+template <typename Estimate>
+void CycleSets(benchmark::State& state, Estimate estimate) {
   const auto sets = PairSets(static_cast<int>(state.range(0)));
-  PoseFromLinesOptions options;
-  options.fuse_prior = false;
-  const PosePrior prior{Pose2D(), Eigen::Matrix3d::Identity()};
   size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        EstimatePoseFromLines(sets[i].data(), sets[i].size(), &prior, options));
+    benchmark::DoNotOptimize(estimate(sets[i]));
     if (++i == sets.size()) i = 0;
   }
+}
+
+const PosePrior kUnitPrior{Pose2D(), Eigen::Matrix3d::Identity()};
+
+// The article's LS: a prior is given only to pick each line's representation.
+void BM_LsPoseArticle(benchmark::State& state) {
+  PoseFromLinesOptions options;
+  options.fuse_prior = false;
+  CycleSets(state, [&](const std::vector<LinePair>& pairs) {
+    return EstimatePoseFromLines(pairs.data(), pairs.size(), &kUnitPrior, options);
+  });
 }
 
 // Without a prior both headings the axes allow are solved.
 void BM_LsPoseNoPrior(benchmark::State& state) {
-  const auto sets = PairSets(static_cast<int>(state.range(0)));
   const PoseFromLinesOptions options;
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        EstimatePoseFromLines(sets[i].data(), sets[i].size(), nullptr, options));
-    if (++i == sets.size()) i = 0;
-  }
+  CycleSets(state, [&](const std::vector<LinePair>& pairs) {
+    return EstimatePoseFromLines(pairs.data(), pairs.size(), nullptr, options);
+  });
 }
 
 void BM_LsPoseFusedWithPrior(benchmark::State& state) {
-  const auto sets = PairSets(static_cast<int>(state.range(0)));
   PoseFromLinesOptions options;
   options.fuse_prior = true;
-  const PosePrior prior{Pose2D(), Eigen::Matrix3d::Identity()};
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        EstimatePoseFromLines(sets[i].data(), sets[i].size(), &prior, options));
-    if (++i == sets.size()) i = 0;
-  }
+  CycleSets(state, [&](const std::vector<LinePair>& pairs) {
+    return EstimatePoseFromLines(pairs.data(), pairs.size(), &kUnitPrior, options);
+  });
 }
 
 void BM_Araujo(benchmark::State& state) {
-  const auto sets = PairSets(static_cast<int>(state.range(0)));
-  const PosePrior prior{Pose2D(), Eigen::Matrix3d::Identity()};
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(EstimatePoseAraujo(sets[i].data(), sets[i].size(), &prior));
-    if (++i == sets.size()) i = 0;
-  }
+  CycleSets(state, [](const std::vector<LinePair>& pairs) {
+    return EstimatePoseAraujo(pairs.data(), pairs.size(), &kUnitPrior);
+  });
 }
 
 // Scan matching as FastSLAM runs it at a fused scan: two scans of a room 0.25 m apart, the
