@@ -138,13 +138,13 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
   time_ = to;
 }
 
-double FastSlam::EndPointHeadingVariance(const LineFeature& line) const {
+double FastSlam::EndPointHeadingVariance(double segment_length) const {
   const double sigma_end = options_.line_sigma_end_m();
   if (!(sigma_end > 0.0)) return 0.0;
-  // A segment shorter than this is left out anyway (min_line_length_m); the floor only
-  // keeps a degenerate one finite.
+  // A segment shorter than min_line_length_m is left out anyway; the floor only keeps a
+  // degenerate one finite.
   constexpr double kShortestLength = 0.1;
-  const double length = std::max(kShortestLength, (line.last_point - line.first_point).norm());
+  const double length = std::max(kShortestLength, segment_length);
   return 2.0 * (sigma_end / length) * (sigma_end / length);
 }
 
@@ -178,19 +178,20 @@ std::vector<LineMeasurement> FastSlam::MakeMeasurements(const LineScan& lines,
       noise_only.covariance << var_rho + t * t * var_theta, t * var_theta, t * var_theta, var_theta;
     }
     LineMeasurement in_laser = noise_only;
+    in_laser.first_point = f.first_point;
+    in_laser.last_point = f.last_point;
+    const double length = in_laser.length();
+    if (length < options_.min_line_length_m()) continue;
     in_laser.covariance = f.covariance + noise_only.covariance;
-    in_laser.covariance(1, 1) += EndPointHeadingVariance(f);
+    in_laser.covariance(1, 1) += EndPointHeadingVariance(length);
     if (chord_turns[k] > 0.0 && EndsAtEdgeOfView(f, scan)) {
       // Heading only, about the foot point, and not model noise (line_noise_ leaves it out).
       in_laser.covariance(1, 1) += view_cut_sigma * view_cut_sigma;
     }
-    in_laser.first_point = f.first_point;
-    in_laser.last_point = f.last_point;
     if (!std::isfinite(in_laser.line.rho) || !std::isfinite(in_laser.line.theta) ||
         !in_laser.covariance.allFinite()) {
       continue;
     }
-    if (in_laser.length() < options_.min_line_length_m()) continue;
     out.push_back(TransformMeasurement(lines.robot_from_laser, in_laser));
     if (options_.line_noise_adaptation().enabled()) {  // only CollectInnovations reads it
       model_noise_.push_back(TransformMeasurement(lines.robot_from_laser, noise_only).covariance);

@@ -188,8 +188,8 @@ class FastSlam {
   // view cuts, curve_chords); the model noise's own part of each one's covariance goes to
   // model_noise_ (for line_noise_, which leaves those two out).
   std::vector<LineMeasurement> MakeMeasurements(const LineScan& lines, const LaserScan* scan);
-  // The heading variance (rad^2) that line_sigma_end_m adds to `line` for its length.
-  double EndPointHeadingVariance(const LineFeature& line) const;
+  // The heading variance (rad^2) that line_sigma_end_m adds to a segment this long (m).
+  double EndPointHeadingVariance(double segment_length) const;
   // The previous best particle's matched lines tell line_noise_ how large the model noise
   // is: their innovation covariance `prior_part` (H_x Sigma H_x^T, zero for a drawn pose)
   // plus the landmark-and-noise term, less the model noise.
