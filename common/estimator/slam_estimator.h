@@ -91,6 +91,9 @@ class SlamEstimator : private MultirateFilter {
   const MultirateScheduler& scheduler() const { return *scheduler_; }
   EstimatorStatus status() const { return status_; }
   uint64_t refused_odometry() const { return refused_odometry_; }
+  // Of those, pose increments taken for a jump of the odometry's frame (a reset), not
+  // motion (OdometryVelocityOptions.jump_m).
+  uint64_t odometry_jumps() const { return odometry_velocity_.jumps(); }
   const JoinStats& join_stats() const { return join_stats_; }
   // Whether the odometry is applied as pose increments (odometry_input INCREMENTS, or
   // AUTO with pose-only samples); nullopt while AUTO has seen no odometry sample.

@@ -17,9 +17,10 @@ struct PlausibilityLimits {
   double max_line_range_m = 100.0;   // a line's rho and its end points from the laser
 };
 
-// The sample alone: the integrated pose is not checked against the previous one, as real
-// odometry jumps (intel.clf has a step of 6 m/s between two poses) and the filter's motion
-// model copes with one.
+// The sample alone: the integrated pose is not checked against the previous one here, as
+// real odometry has steps that look impossible and are motion under a wrong stamp
+// (intel.clf: 0.87 m in 18 ms). Only a step far beyond those, a reset of the odometry's
+// frame, is left out, where the increments are made (OdometryVelocityOptions.jump_m).
 Status CheckOdometry(const OdometrySample& sample, const PlausibilityLimits& limits);
 Status CheckYawRate(const YawRateSample& sample, const PlausibilityLimits& limits);
 Status CheckLines(const LineScan& scan, const PlausibilityLimits& limits);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/check/check.h"
+#include "common/geometry/angle.h"
 #include "common/config/options_loader.h"
 #include "common/motion/arc_motion.h"
 
@@ -79,6 +80,22 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
     return Fail(why, os.str());
   }
   const Pose2D step = RelativePose(*previous_pose, *odometry.odom_from_robot);
+  if (options_.jump_m() > 0.0) {
+    const double distance = std::hypot(step.x, step.y);
+    const double turn = std::abs(step.theta);
+    const double max_distance = options_.jump_m() + options_.jump_speed_mps() * dt;
+    const double max_turn =
+        DegToRad(options_.jump_deg() + options_.jump_yaw_rate_deg_s() * dt);
+    if (!(distance <= max_distance) || !(turn <= max_turn)) {
+      ++jumps_;
+      std::ostringstream os;
+      os << "odometry jump of " << distance << " m and " << RadToDeg(step.theta) << " deg in "
+         << dt << " s (over " << max_distance << " m or " << RadToDeg(max_turn)
+         << " deg): taken for a reset of its frame, not motion; the next increment starts "
+            "from the new pose";
+      return Fail(why, os.str());
+    }
+  }
   // The rotation of the arc: the gyro's when present, else the encoders'.
   const double phi = gyro ? *gyro * dt : step.theta;
   const double d = ArcLengthFromIncrement(step.x, step.y, phi);

@@ -36,11 +36,16 @@ class OdometryVelocity {
 
   // The velocity sample that `odometry` gives. nullopt, with the reason in `why` when
   // given, for the first pose-only sample (nothing to difference yet), a pose increment
-  // over more than max_interval_s (a pause; the next sample starts afresh), a sample not
-  // newer than the previous one, or a sample with no usable field.
+  // over more than max_interval_s (a pause; the next sample starts afresh) or larger than
+  // motion can be (a jump of the odometry's frame, OdometryVelocityOptions.jump_m; the
+  // next sample starts afresh too), a sample not newer than the previous one, or a sample
+  // with no usable field.
   std::optional<VelocitySample> Add(const OdometrySample& odometry, Status* why = nullptr);
 
   void Reset();
+
+  // Pose increments refused as jumps of the odometry's frame, since construction.
+  uint64_t jumps() const { return jumps_; }
 
  private:
   std::optional<double> GyroRate(Time stamp) const;
@@ -50,6 +55,7 @@ class OdometryVelocity {
   std::optional<Time> last_stamp_;
   std::optional<Pose2D> last_pose_;
   std::optional<YawRateSample> gyro_;
+  uint64_t jumps_ = 0;
 };
 
 }  // namespace mrslam

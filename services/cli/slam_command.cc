@@ -256,6 +256,12 @@ void PrintSummary(const EstimatorOptions& options, const SlamEstimator& estimato
       static_cast<unsigned long long>(run.scans_done), static_cast<unsigned long long>(run.fused),
       static_cast<unsigned long long>(filter.stats().resamples), filter.BestLandmarkCount(),
       static_cast<unsigned long long>(run.refused));
+  if (estimator.odometry_jumps() > 0) {
+    std::fprintf(stderr,
+                 "mrslam slam: warning: %llu odometry increments were jumps of its frame (a "
+                 "reset), not motion, and were left out (OdometryVelocityOptions.jump_m)\n",
+                 static_cast<unsigned long long>(estimator.odometry_jumps()));
+  }
   if (fastslam.scan_match().enabled()) {
     std::fprintf(stderr,
                  "mrslam slam: scan matching refined %llu fused scans' motion (%llu of them "

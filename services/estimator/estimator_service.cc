@@ -494,6 +494,12 @@ void EstimatorService::PublishHealth(bool force) {
     report.message += std::string(report.message.empty() ? "" : "; ") +
                       (resume_.resuming() ? "resuming from the checkpoint" : "waiting for the map");
   }
+  if (estimator_ && estimator_->odometry_jumps() > 0) {
+    // Not degraded: the estimate goes on from the new frame; but a reset is worth a look.
+    report.message += std::string(report.message.empty() ? "" : "; ") +
+                      std::to_string(estimator_->odometry_jumps()) +
+                      " odometry jumps (its frame reset) not taken as motion";
+  }
   if (std::chrono::steady_clock::now() - last_clock_jump_ < std::chrono::seconds(5)) {
     report.state = ServiceState::kDegraded;
     report.message += std::string(report.message.empty() ? "" : "; ") +
@@ -537,6 +543,7 @@ void EstimatorService::PublishHealth(bool force) {
         {"lines_without_scan", static_cast<double>(estimator_->join_stats().without_scan)},
         {"lines_waited_for_odometry",
          static_cast<double>(estimator_->join_stats().waited_for_odometry)},
+        {"odometry_jumps", static_cast<double>(estimator_->odometry_jumps())},
         {"odometry_as_increments",
          estimator_->odometry_as_increments().value_or(false) ? 1.0 : 0.0},
         {"lost_odometry", static_cast<double>(monitor_.lost(kOdometry))},

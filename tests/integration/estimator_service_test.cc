@@ -70,6 +70,15 @@ class SensorPeer {
     dds::ToIdl(o, "wheelchair", &m);
     return odometry_.Write(m).ok();
   }
+  bool DriveTo(Time t, uint64_t seq, const Pose2D& odom_from_robot) {
+    OdometrySample o;
+    o.stamp = t;
+    o.seq = seq;
+    o.odom_from_robot = odom_from_robot;
+    mrslam_WheelOdometry m;
+    dds::ToIdl(o, "wheelchair", &m);
+    return odometry_.Write(m).ok();
+  }
   bool See(const LineScan& scan) {
     std::vector<mrslam_LineSegment> storage;
     mrslam_LineScan m;
@@ -177,6 +186,38 @@ TEST(EstimatorServiceTest, AForgedClockAndImplausibleInputsAreRefusedAndRealData
   EXPECT_EQ(service.clock_guard().clock_jumps(), 1u);
   ASSERT_TRUE(service.clock_guard().last_jump_lead());
   EXPECT_GT(service.clock_guard().last_jump_lead()->seconds(), 3590.0);
+}
+
+// The wheelchair's odometry driver restarts mid-run: its pose starts again at the origin.
+// The estimator takes that step for a reset of the odometry's frame, not for motion, and
+// goes on from the new frame's poses.
+TEST(EstimatorServiceTest, AnOdometryDriverRestartIsNotTakenAsMotion) {
+  constexpr int kDomain = testing::kOdometryResetDomain;
+  const EstimatorServiceOptions options = ShippedOptions(kDomain);
+  dds::Participant participant(kDomain, testing::LoopbackConfig());
+  EstimatorService service(options, participant);
+  SensorPeer peer(kDomain, &service);
+  ASSERT_TRUE(peer.Matched());
+
+  uint64_t seq = 0;
+  const Time t0 = Time::FromSeconds(100.0);
+  // 0.3 m/s along x from (5, 3): 3 m in 10 s, then the restart, then 3 m more.
+  for (int k = 0; k <= 100; ++k, ++seq) {
+    const Time t = t0 + Duration::Milliseconds(100 * k);
+    ASSERT_TRUE(peer.Tick(t, seq));
+    ASSERT_TRUE(peer.DriveTo(t, seq, Pose2D(5.0 + 0.03 * k, 3.0, 0.0)));
+    if (k % 5 == 4) peer.Spin();
+  }
+  for (int k = 101; k <= 200; ++k, ++seq) {
+    const Time t = t0 + Duration::Milliseconds(100 * k);
+    ASSERT_TRUE(peer.Tick(t, seq));
+    ASSERT_TRUE(peer.DriveTo(t, seq, Pose2D(0.03 * (k - 101), 0.0, 0.0)));
+    if (k % 5 == 4) peer.Spin();
+  }
+  peer.Spin();
+  ASSERT_NE(service.estimator(), nullptr);
+  EXPECT_EQ(service.estimator()->odometry_jumps(), 1u);
+  EXPECT_EQ(service.inputs().input("mrslam/odometry").received, seq);
 }
 
 // A replay started over (or a sensor clock reset): after a run of samples from the far

@@ -42,6 +42,7 @@ enum TestDomain : int {
   kSecurityStrangerDomain = 150,
   kSecurityImpostorDomain = 151,
   kForgedInputsDomain = 152,
+  kOdometryResetDomain = 160,
   kJumpBackDomain = 153,
   kMapOwnerDomain = 154,
   kWebServiceDomain = 155,

@@ -167,6 +167,50 @@ TEST(SlamEstimatorTest, PoseOnlyOdometryIsAppliedAsItsExactIncrementsWhateverThe
   EXPECT_GT((through_hold.translation() - truth.translation()).norm(), 0.05);
 }
 
+TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
+  // The same poses, but from the sixth on the driver has restarted: they are in a frame
+  // whose origin is where the robot was then, turned by 1 rad.
+  std::vector<OdometrySample> poses = BunchedPoses();
+  const Pose2D truth = RelativePose(*poses.front().odom_from_robot, *poses.back().odom_from_robot);
+  const Pose2D start = *poses.front().odom_from_robot;
+  // Without the reset the motion 5 -> 6 would be taken too: it is lost with the jump.
+  const Pose2D lost = RelativePose(*poses[5].odom_from_robot, *poses[6].odom_from_robot);
+  const Pose2D reset_from_old = Pose2D(0.0, 0.0, 1.0) * poses[6].odom_from_robot->inverse();
+  for (size_t k = 6; k < poses.size(); ++k) {
+    poses[k].odom_from_robot = reset_from_old * *poses[k].odom_from_robot;
+  }
+  Status status;
+  auto estimator = SlamEstimator::Create(Noiseless(), nullptr, &status);
+  ASSERT_TRUE(estimator) << status.message();
+  std::optional<Pose2D> predicted;
+  estimator->SetPoseCallback([&](const PoseEstimate& p) {
+    if (p.kind == PoseKind::kPredicted && p.stamp == poses.back().stamp) {
+      predicted = p.map_from_robot;
+    }
+  });
+  int refused = 0;
+  for (const OdometrySample& o : poses) refused += estimator->AddOdometry(o).ok() ? 0 : 1;
+  LineScan end;
+  end.stamp = poses.back().stamp;
+  ASSERT_TRUE(estimator->AddLines(end).ok());
+  estimator->Flush();
+  EXPECT_EQ(estimator->odometry_jumps(), 1u);
+  EXPECT_EQ(refused, 2) << "the first pose (nothing to difference) and the jump";
+  ASSERT_TRUE(predicted.has_value());
+  // Every increment but the one across the reset, in the map frame.
+  const Pose2D before = RelativePose(start, *BunchedPoses()[5].odom_from_robot);
+  const Pose2D after = RelativePose(*BunchedPoses()[6].odom_from_robot,
+                                    *BunchedPoses().back().odom_from_robot);
+  const Pose2D expected = before * after;
+  // The hold carries the last velocity on over the jump's 1 ms (0.1 mm).
+  const Pose2D got = start.inverse() * *predicted;
+  EXPECT_NEAR(got.x, expected.x, 1e-3);
+  EXPECT_NEAR(got.y, expected.y, 1e-3);
+  EXPECT_NEAR(AngleDifference(got.theta, expected.theta), 0.0, 1e-4);
+  // And it is not where the truth is by just the lost step.
+  EXPECT_GT((got.translation() - truth.translation()).norm(), 0.5 * lost.translation().norm());
+}
+
 TEST(SlamEstimatorTest, OdometryWithSpeedsGoesThroughTheHoldsAndIncrementsNeedAPose) {
   Status status;
   auto automatic = SlamEstimator::Create(Noiseless(), nullptr, &status);

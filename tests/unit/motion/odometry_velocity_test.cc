@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/geometry/angle.h"
 #include "common/motion/arc_motion.h"
 
 namespace mrslam {
@@ -110,6 +111,46 @@ TEST_F(OdometryVelocityTest, GapsAndStaleSamplesGiveNoVelocityAndSayWhy) {
   EXPECT_NEAR(out->v_w.x(), 0.5, kTolerance);
   EXPECT_FALSE(velocity.Add(PoseSample(5.1, Pose2D(2.0, 0, 0)), &why).has_value());
   EXPECT_NE(why.message().find("not newer"), std::string::npos) << why.message();
+}
+
+TEST_F(OdometryVelocityTest, AJumpOfTheOdometryFrameIsNotMotion) {
+  OdometryVelocity velocity(options_, 0.5);
+  velocity.Add(PoseSample(1.0, Pose2D(3.0, 2.0, 0.5)));
+  ASSERT_TRUE(velocity.Add(PoseSample(1.1, Pose2D(3.05, 2.0, 0.5))).has_value());
+  // The driver restarts: its pose is back at the origin.
+  Status why;
+  EXPECT_FALSE(velocity.Add(PoseSample(1.2, Pose2D()), &why).has_value());
+  EXPECT_NE(why.message().find("jump"), std::string::npos) << why.message();
+  EXPECT_EQ(velocity.jumps(), 1u);
+  // The next increment starts from the new frame's pose.
+  const std::optional<VelocitySample> out = velocity.Add(PoseSample(1.3, Pose2D(0.05, 0, 0)));
+  ASSERT_TRUE(out.has_value());
+  EXPECT_NEAR(out->v_w.x(), 0.5, kTolerance);
+  // A turn in place far faster than a robot turns is a jump too, with no translation.
+  EXPECT_FALSE(velocity.Add(PoseSample(1.4, Pose2D(0.05, 0, 3.0))).has_value());
+  EXPECT_EQ(velocity.jumps(), 2u);
+}
+
+TEST_F(OdometryVelocityTest, FastButPossibleMotionAndStampJitterAreNotJumps) {
+  OdometryVelocity velocity(options_, 0.5);
+  velocity.Add(PoseSample(1.0, Pose2D()));
+  // fr079.clf's largest step: 0.13 m and 11 deg in 0.1 s.
+  ASSERT_TRUE(velocity.Add(PoseSample(1.1, Pose2D(0.13, 0, DegToRad(11)))).has_value());
+  // intel.clf's laser lines: 0.87 m, then 51 deg, each within 18 ms (motion under a wrong
+  // stamp; left out, intel's relations went from 0.05 to 1.19 m).
+  ASSERT_TRUE(velocity.Add(PoseSample(1.118, Pose2D(1.0, 0, DegToRad(11)))).has_value());
+  ASSERT_TRUE(velocity.Add(PoseSample(1.136, Pose2D(1.0, 0, DegToRad(62)))).has_value());
+  // 1.5 m/s over the longest interval (1 s) that gives a velocity.
+  ASSERT_TRUE(velocity.Add(PoseSample(2.136, Pose2D(1.0, 1.5, DegToRad(62)))).has_value());
+  EXPECT_EQ(velocity.jumps(), 0u);
+}
+
+TEST_F(OdometryVelocityTest, JumpCheckOff) {
+  options_.set_jump_m(0.0);
+  OdometryVelocity velocity(options_, 0.5);
+  velocity.Add(PoseSample(1.0, Pose2D(3.0, 2.0, 0.5)));
+  EXPECT_TRUE(velocity.Add(PoseSample(1.1, Pose2D())).has_value());
+  EXPECT_EQ(velocity.jumps(), 0u);
 }
 
 }  // namespace
