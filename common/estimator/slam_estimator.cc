@@ -71,6 +71,9 @@ Status SlamEstimator::UseIncrements(bool increments) {
   OdometryVelocityOptions velocity = options_.odometry_velocity();
   velocity.set_increment_stamp(OdometryVelocityOptions::START);
   velocity.set_max_interval_s(options_.increments_max_interval_s());
+  if (options_.increments_after_pause()) {
+    velocity.set_catch_up_s(0.5 * options_.increments_max_interval_s());
+  }
   odometry_velocity_ = OdometryVelocity(velocity, options_.fastslam().motion().wheelbase_m());
   HoldOptions zoh = options_.scheduler().input_hold();
   zoh.set_primitive(HoldOptions::ZOH);
@@ -135,7 +138,12 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
     }
     return why;
   }
-  const Status added = scheduler_->AddInput(odometry_stream_, v->stamp, odometry.seq, v->v_w);
+  Status added = scheduler_->AddInput(odometry_stream_, v->stamp, odometry.seq, v->v_w);
+  // A pause's step made up (increments_after_pause): the rest of it, after the first.
+  for (const VelocitySample& part : odometry_velocity_.following()) {
+    if (!added.ok()) break;
+    added = scheduler_->AddInput(odometry_stream_, part.stamp, odometry.seq, part.v_w);
+  }
   if (added.ok() && newer) {
     newest_odometry_stamp_ = odometry.stamp;
     // A velocity from poses is stamped before its sample came (at its interval's start or

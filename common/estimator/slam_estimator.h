@@ -94,6 +94,8 @@ class SlamEstimator : private MultirateFilter {
   // Of those, pose increments taken for a jump of the odometry's frame (a reset), not
   // motion (OdometryVelocityOptions.jump_m).
   uint64_t odometry_jumps() const { return odometry_velocity_.jumps(); }
+  // Pose increments across a pause of the odometry, applied (increments_after_pause).
+  uint64_t odometry_pauses_bridged() const { return odometry_velocity_.catch_ups(); }
   const JoinStats& join_stats() const { return join_stats_; }
   // Whether the odometry is applied as pose increments (odometry_input INCREMENTS, or
   // AUTO with pose-only samples); nullopt while AUTO has seen no odometry sample.

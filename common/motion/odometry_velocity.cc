@@ -1,5 +1,6 @@
 #include "common/motion/odometry_velocity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -21,6 +22,7 @@ std::optional<VelocitySample> Fail(Status* why, const std::string& message) {
 OdometryVelocity::OdometryVelocity(const OdometryVelocityOptions& options, double wheelbase_m)
     : options_(options), wheelbase_m_(wheelbase_m) {
   MRSLAM_CHECK(CheckOptions(options).ok());
+  MRSLAM_CHECK(options.catch_up_s() < options.max_interval_s());
   MRSLAM_CHECK(wheelbase_m > 0.0);
 }
 
@@ -39,11 +41,13 @@ std::optional<double> OdometryVelocity::GyroRate(Time stamp) const {
 void OdometryVelocity::Reset() {
   last_stamp_.reset();
   last_pose_.reset();
+  last_velocity_.reset();
   gyro_.reset();
 }
 
 std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odometry, Status* why) {
   if (why) *why = Status::Ok();
+  following_.clear();
   if (last_stamp_ && odometry.stamp <= *last_stamp_) {
     std::ostringstream os;
     os << "odometry sample at " << odometry.stamp << " is not newer than the previous one at "
@@ -73,7 +77,12 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
     return Fail(why, "first odometry pose: no increment yet");
   }
   const double dt = SecondsBetween(*previous_stamp, odometry.stamp);
-  if (dt > options_.max_interval_s()) {
+  const std::optional<VelocitySample> previous_velocity = last_velocity_;
+  last_velocity_.reset();
+  const bool pause = dt > options_.max_interval_s();
+  const bool catch_up = pause && options_.catch_up_s() > 0.0 &&
+                        options_.increment_stamp() == OdometryVelocityOptions::START;
+  if (pause && !catch_up) {
     std::ostringstream os;
     os << "odometry gap of " << dt << " s (over max_interval_s " << options_.max_interval_s()
        << "): no velocity across it";
@@ -96,6 +105,47 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
       return Fail(why, os.str());
     }
   }
+  if (catch_up) {
+    // The previous velocity's ZOH ran on into the pause, up to its horizon or to this
+    // velocity's stamp: what is left of the step is made up from where it left the robot.
+    // The encoders' turn, not a gyro's: a rate says nothing of a whole pause.
+    out.stamp = odometry.stamp - Duration::Seconds(options_.catch_up_s());
+    Pose2D held_on;
+    if (previous_velocity) {
+      const Time hold_end =
+          std::min(previous_velocity->stamp + Duration::Seconds(options_.max_interval_s()),
+                   out.stamp);
+      const double extra = std::max(0.0, SecondsBetween(*previous_stamp, hold_end));
+      held_on = ArcIncrement(previous_velocity->v_w.x() * extra, previous_velocity->v_w.y() * extra);
+    }
+    // Not one arc (a pause's step can turn by any angle and end anywhere): a turn on the
+    // spot to face the new position (or to back up to it), a straight line to it, and a
+    // turn to the new heading, each over a third of catch_up_s.
+    const Pose2D rest = held_on.inverse() * step;
+    double distance = std::hypot(rest.x, rest.y);
+    double face = distance > 0.0 ? std::atan2(rest.y, rest.x) : 0.0;
+    if (std::abs(face) > kPi / 2) {
+      face = WrapAngle(face + kPi);
+      distance = -distance;
+    }
+    const double third = options_.catch_up_s() / 3.0;
+    const double turns[3][2] = {{0.0, face},
+                                {distance, 0.0},
+                                {0.0, WrapAngle(rest.theta - face)}};
+    for (int k = 2; k >= 0; --k) {
+      VelocitySample part;
+      part.stamp = out.stamp + Duration::Seconds(k * third);
+      part.v_w = {turns[k][0] / third, turns[k][1] / third};
+      if (k == 0) {
+        out = part;
+      } else {
+        following_.insert(following_.begin(), part);
+      }
+    }
+    ++catch_ups_;
+    last_velocity_ = following_.back();
+    return out;
+  }
   // The rotation of the arc: the gyro's when present, else the encoders'.
   const double phi = gyro ? *gyro * dt : step.theta;
   const double d = ArcLengthFromIncrement(step.x, step.y, phi);
@@ -105,6 +155,7 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
   } else if (options_.increment_stamp() == OdometryVelocityOptions::START) {
     out.stamp = *previous_stamp;
   }
+  last_velocity_ = out;
   return out;
 }
 

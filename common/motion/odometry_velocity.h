@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "common/motion/motion_model_options.pb.h"
 #include "common/sensor/sensor_data.h"
@@ -36,7 +37,8 @@ class OdometryVelocity {
 
   // The velocity sample that `odometry` gives. nullopt, with the reason in `why` when
   // given, for the first pose-only sample (nothing to difference yet), a pose increment
-  // over more than max_interval_s (a pause; the next sample starts afresh) or larger than
+  // over more than max_interval_s (a pause; the next sample starts afresh, unless
+  // catch_up_s makes the pause's motion up) or larger than
   // motion can be (a jump of the odometry's frame, OdometryVelocityOptions.jump_m; the
   // next sample starts afresh too), a sample not newer than the previous one, or a sample
   // with no usable field.
@@ -46,6 +48,12 @@ class OdometryVelocity {
 
   // Pose increments refused as jumps of the odometry's frame, since construction.
   uint64_t jumps() const { return jumps_; }
+  // Pose increments across a pause made up in catch_up_s (OdometryVelocityOptions).
+  uint64_t catch_ups() const { return catch_ups_; }
+  // After an Add that made a pause's step up: the velocities that follow the one it
+  // returned, in stamp order (the step is a turn, a line and a turn). Empty otherwise;
+  // valid until the next Add.
+  const std::vector<VelocitySample>& following() const { return following_; }
 
  private:
   std::optional<double> GyroRate(Time stamp) const;
@@ -55,7 +63,11 @@ class OdometryVelocity {
   std::optional<Time> last_stamp_;
   std::optional<Pose2D> last_pose_;
   std::optional<YawRateSample> gyro_;
+  // The velocity given last from a pose increment, whose hold a pause ran on in.
+  std::optional<VelocitySample> last_velocity_;
+  std::vector<VelocitySample> following_;
   uint64_t jumps_ = 0;
+  uint64_t catch_ups_ = 0;
 };
 
 }  // namespace mrslam

@@ -262,6 +262,12 @@ void PrintSummary(const EstimatorOptions& options, const SlamEstimator& estimato
                  "reset), not motion, and were left out (OdometryVelocityOptions.jump_m)\n",
                  static_cast<unsigned long long>(estimator.odometry_jumps()));
   }
+  if (estimator.odometry_pauses_bridged() > 0) {
+    std::fprintf(stderr,
+                 "mrslam slam: %llu odometry increments across a pause (over "
+                 "increments_max_interval_s) applied (increments_after_pause)\n",
+                 static_cast<unsigned long long>(estimator.odometry_pauses_bridged()));
+  }
   if (fastslam.scan_match().enabled()) {
     std::fprintf(stderr,
                  "mrslam slam: scan matching refined %llu fused scans' motion (%llu of them "

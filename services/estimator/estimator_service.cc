@@ -544,6 +544,7 @@ void EstimatorService::PublishHealth(bool force) {
         {"lines_waited_for_odometry",
          static_cast<double>(estimator_->join_stats().waited_for_odometry)},
         {"odometry_jumps", static_cast<double>(estimator_->odometry_jumps())},
+        {"odometry_pauses_bridged", static_cast<double>(estimator_->odometry_pauses_bridged())},
         {"odometry_as_increments",
          estimator_->odometry_as_increments().value_or(false) ? 1.0 : 0.0},
         {"lost_odometry", static_cast<double>(monitor_.lost(kOdometry))},

@@ -167,6 +167,32 @@ TEST(SlamEstimatorTest, PoseOnlyOdometryIsAppliedAsItsExactIncrementsWhateverThe
   EXPECT_GT((through_hold.translation() - truth.translation()).norm(), 0.05);
 }
 
+TEST(SlamEstimatorTest, AnIncrementAcrossAPauseIsAppliedInFull) {
+  // A logging pause of 30 s after the fifth pose, in which the robot drove 1.7 m and
+  // turned by 130 deg: no one arc goes there.
+  std::vector<OdometrySample> poses = BunchedPoses();
+  const Duration pause = Duration::Seconds(30.0);
+  for (size_t k = 5; k < poses.size(); ++k) {
+    poses[k].stamp = poses[k].stamp + pause;
+    poses[k].odom_from_robot = *poses[4].odom_from_robot * Pose2D(1.2, -1.2, DegToRad(-130)) *
+                               RelativePose(*poses[4].odom_from_robot, *poses[k].odom_from_robot);
+  }
+  const Pose2D truth = RelativePose(*poses.front().odom_from_robot, *poses.back().odom_from_robot);
+  const Pose2D start = *poses.front().odom_from_robot;
+  bool increments = false;
+  const Pose2D bridged = start.inverse() * FinalPose(Noiseless(), poses, &increments);
+  ASSERT_TRUE(increments);
+  EXPECT_NEAR(bridged.x, truth.x, 1e-6);
+  EXPECT_NEAR(bridged.y, truth.y, 1e-6);
+  EXPECT_NEAR(AngleDifference(bridged.theta, truth.theta), 0.0, 1e-6);
+
+  // As before: the pause's motion dropped, the pose misses by about the step.
+  EstimatorOptions dropped = Noiseless();
+  dropped.set_increments_after_pause(false);
+  const Pose2D lost = start.inverse() * FinalPose(dropped, poses, &increments);
+  EXPECT_GT((lost.translation() - truth.translation()).norm(), 1.0);
+}
+
 TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
   // The same poses, but from the sixth on the driver has restarted: they are in a frame
   // whose origin is where the robot was then, turned by 1 rad.

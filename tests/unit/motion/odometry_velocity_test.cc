@@ -145,6 +145,32 @@ TEST_F(OdometryVelocityTest, FastButPossibleMotionAndStampJitterAreNotJumps) {
   EXPECT_EQ(velocity.jumps(), 0u);
 }
 
+TEST_F(OdometryVelocityTest, APauseIsMadeUpByATurnALineAndATurnBackingUpWhenBehind) {
+  options_.set_increment_stamp(OdometryVelocityOptions::START);
+  options_.set_max_interval_s(5.0);
+  options_.set_catch_up_s(3.0);
+  OdometryVelocity velocity(options_, 0.5);
+  velocity.Add(PoseSample(1.0, Pose2D()));
+  // Nothing for 20 s; then the robot is 2 m behind where it was, facing the same way.
+  Status why;
+  const std::optional<VelocitySample> first = velocity.Add(PoseSample(21.0, Pose2D(-2.0, 0, 0)), &why);
+  ASSERT_TRUE(first.has_value()) << why.message();
+  ASSERT_EQ(velocity.following().size(), 2u);
+  EXPECT_EQ(velocity.catch_ups(), 1u);
+  // Stamped over the last 3 s before the pose, a second each.
+  EXPECT_NEAR(first->stamp.seconds(), 18.0, kTolerance);
+  EXPECT_NEAR(velocity.following()[0].stamp.seconds(), 19.0, kTolerance);
+  EXPECT_NEAR(velocity.following()[1].stamp.seconds(), 20.0, kTolerance);
+  // No turn about: it backs up.
+  EXPECT_NEAR(first->v_w.norm(), 0.0, kTolerance);
+  EXPECT_NEAR(velocity.following()[0].v_w.x(), -2.0, kTolerance);
+  EXPECT_NEAR(velocity.following()[0].v_w.y(), 0.0, kTolerance);
+  EXPECT_NEAR(velocity.following()[1].v_w.norm(), 0.0, kTolerance);
+  // The next increment is an ordinary one again.
+  ASSERT_TRUE(velocity.Add(PoseSample(21.1, Pose2D(-2.05, 0, 0))).has_value());
+  EXPECT_TRUE(velocity.following().empty());
+}
+
 TEST_F(OdometryVelocityTest, JumpCheckOff) {
   options_.set_jump_m(0.0);
   OdometryVelocity velocity(options_, 0.5);
