@@ -15,7 +15,8 @@
 # baseline (the estimator's scheduler.rate_mode SINGLE_RATE, `mrslam slam --rate-mode
 # single`). --rate 10 (default) replays ten times faster than real time: intel.clf
 # (2691 s) takes about 4.5 minutes a seed. --sensor-mount evaluates the path of a mounted
-# sensor (fr079: 0.04 0 0, the frame its relations appear to be in). --set KEY=VALUE
+# sensor; without it a public log gets its own (eval-common.sh's log_eval_args: fr079 0.04
+# 0 0, the frame its relations appear to be in). --set KEY=VALUE
 # overrides a FastSLAM option in both (the estimator's estimator.fastslam.KEY, `mrslam
 # slam --set KEY=VALUE`), so that a candidate setting is measured through the services
 # too. Every process is stopped by PID when the script ends, however it ends.
@@ -65,6 +66,11 @@ source=carmen
 [[ "$log" == *.rec ]] && source=recording
 
 source deploy/eval-common.sh
+# Without --sensor-mount a public log is scored in the frame its relations are in, as
+# every other evaluation scores it (fr079: its laser's).
+if [[ ${#mount[@]} -eq 0 && -z "$truth" ]]; then
+  mapfile -t mount < <(log_eval_args "$(basename "${log%.*}")")
+fi
 [[ $build -eq 0 ]] || build_eval_binaries
 bin=${MRSLAM_BIN:-build/bin}  # MRSLAM_BIN: binaries elsewhere (a copy, while build/ changes)
 [[ -n "$out" ]] || out=$(mktemp -d /tmp/live_eval.XXXXXX)
