@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "common/check/check.h"
-#include "common/geometry/angle.h"
 #include "common/config/options_loader.h"
+#include "common/geometry/angle.h"
 #include "common/motion/arc_motion.h"
 
 namespace mrslam {
@@ -116,7 +116,8 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
           std::min(previous_velocity->stamp + Duration::Seconds(options_.max_interval_s()),
                    out.stamp);
       const double extra = std::max(0.0, SecondsBetween(*previous_stamp, hold_end));
-      held_on = ArcIncrement(previous_velocity->v_w.x() * extra, previous_velocity->v_w.y() * extra);
+      held_on = ArcIncrement(previous_velocity->v_w.x() * extra,
+                             previous_velocity->v_w.y() * extra);
     }
     // Not one arc (a pause's step can turn by any angle and end anywhere): a turn on the
     // spot to face the new position (or to back up to it), a straight line to it, and a
@@ -129,17 +130,17 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
       distance = -distance;
     }
     const double third = options_.catch_up_s() / 3.0;
-    const double turns[3][2] = {{0.0, face},
-                                {distance, 0.0},
-                                {0.0, WrapAngle(rest.theta - face)}};
-    for (int k = 2; k >= 0; --k) {
+    const Eigen::Vector2d parts[3] = {{0.0, face / third},
+                                      {distance / third, 0.0},
+                                      {0.0, WrapAngle(rest.theta - face) / third}};
+    for (int k = 0; k < 3; ++k) {
       VelocitySample part;
       part.stamp = out.stamp + Duration::Seconds(k * third);
-      part.v_w = {turns[k][0] / third, turns[k][1] / third};
+      part.v_w = parts[k];
       if (k == 0) {
         out = part;
       } else {
-        following_.insert(following_.begin(), part);
+        following_.push_back(part);
       }
     }
     ++catch_ups_;

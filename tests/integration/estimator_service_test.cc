@@ -61,29 +61,30 @@ class SensorPeer {
     dds::ToIdl(tick, "wheelchair", &m);
     return clock_.Write(m).ok();
   }
+  // Odometry as a body velocity (v, w).
   bool Drive(Time t, uint64_t seq, double v, double w) {
     OdometrySample o;
-    o.stamp = t;
-    o.seq = seq;
     o.velocity = Eigen::Vector2d(v, w);
-    mrslam_WheelOdometry m;
-    dds::ToIdl(o, "wheelchair", &m);
-    return odometry_.Write(m).ok();
+    return WriteOdometry(t, seq, &o);
   }
+  // Odometry as an integrated pose only.
   bool DriveTo(Time t, uint64_t seq, const Pose2D& odom_from_robot) {
     OdometrySample o;
-    o.stamp = t;
-    o.seq = seq;
     o.odom_from_robot = odom_from_robot;
-    mrslam_WheelOdometry m;
-    dds::ToIdl(o, "wheelchair", &m);
-    return odometry_.Write(m).ok();
+    return WriteOdometry(t, seq, &o);
   }
   bool See(const LineScan& scan) {
     std::vector<mrslam_LineSegment> storage;
     mrslam_LineScan m;
     dds::ToIdl(scan, "wheelchair", &storage, &m);
     return lines_.Write(m).ok();
+  }
+  bool WriteOdometry(Time t, uint64_t seq, OdometrySample* o) {
+    o->stamp = t;
+    o->seq = seq;
+    mrslam_WheelOdometry m;
+    dds::ToIdl(*o, "wheelchair", &m);
+    return odometry_.Write(m).ok();
   }
   // Lets what was written arrive, then lets the service take it.
   void Spin() {
@@ -201,17 +202,13 @@ TEST(EstimatorServiceTest, AnOdometryDriverRestartIsNotTakenAsMotion) {
 
   uint64_t seq = 0;
   const Time t0 = Time::FromSeconds(100.0);
-  // 0.3 m/s along x from (5, 3): 3 m in 10 s, then the restart, then 3 m more.
-  for (int k = 0; k <= 100; ++k, ++seq) {
+  // 0.3 m/s along x from (5, 3): 3 m in 10 s, then the restart at the origin, then 3 m more.
+  for (int k = 0; k <= 200; ++k, ++seq) {
     const Time t = t0 + Duration::Milliseconds(100 * k);
+    const Pose2D pose =
+        k <= 100 ? Pose2D(5.0 + 0.03 * k, 3.0, 0.0) : Pose2D(0.03 * (k - 101), 0.0, 0.0);
     ASSERT_TRUE(peer.Tick(t, seq));
-    ASSERT_TRUE(peer.DriveTo(t, seq, Pose2D(5.0 + 0.03 * k, 3.0, 0.0)));
-    if (k % 5 == 4) peer.Spin();
-  }
-  for (int k = 101; k <= 200; ++k, ++seq) {
-    const Time t = t0 + Duration::Milliseconds(100 * k);
-    ASSERT_TRUE(peer.Tick(t, seq));
-    ASSERT_TRUE(peer.DriveTo(t, seq, Pose2D(0.03 * (k - 101), 0.0, 0.0)));
+    ASSERT_TRUE(peer.DriveTo(t, seq, pose));
     if (k % 5 == 4) peer.Spin();
   }
   peer.Spin();

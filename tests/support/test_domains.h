@@ -42,7 +42,6 @@ enum TestDomain : int {
   kSecurityStrangerDomain = 150,
   kSecurityImpostorDomain = 151,
   kForgedInputsDomain = 152,
-  kOdometryResetDomain = 160,
   kJumpBackDomain = 153,
   kMapOwnerDomain = 154,
   kWebServiceDomain = 155,
@@ -50,6 +49,7 @@ enum TestDomain : int {
   kTwoRobotsDomain = 157,
   kEvalSuiteDomain = 158,  // tests/system/eval_suite_test.sh (tests/system/CMakeLists.txt)
   kMultirateStudyDomain = 159,  // tests/system/multirate_study_test.sh (the same)
+  kOdometryResetDomain = 160,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),

@@ -196,7 +196,8 @@ TEST(SlamEstimatorTest, AnIncrementAcrossAPauseIsAppliedInFull) {
 TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
   // The same poses, but from the sixth on the driver has restarted: they are in a frame
   // whose origin is where the robot was then, turned by 1 rad.
-  std::vector<OdometrySample> poses = BunchedPoses();
+  const std::vector<OdometrySample> original = BunchedPoses();
+  std::vector<OdometrySample> poses = original;
   const Pose2D truth = RelativePose(*poses.front().odom_from_robot, *poses.back().odom_from_robot);
   const Pose2D start = *poses.front().odom_from_robot;
   // Without the reset the motion 5 -> 6 would be taken too: it is lost with the jump.
@@ -224,9 +225,9 @@ TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
   EXPECT_EQ(refused, 2) << "the first pose (nothing to difference) and the jump";
   ASSERT_TRUE(predicted.has_value());
   // Every increment but the one across the reset, in the map frame.
-  const Pose2D before = RelativePose(start, *BunchedPoses()[5].odom_from_robot);
-  const Pose2D after = RelativePose(*BunchedPoses()[6].odom_from_robot,
-                                    *BunchedPoses().back().odom_from_robot);
+  const Pose2D before = RelativePose(start, *original[5].odom_from_robot);
+  const Pose2D after =
+      RelativePose(*original[6].odom_from_robot, *original.back().odom_from_robot);
   const Pose2D expected = before * after;
   // The hold carries the last velocity on over the jump's 1 ms (0.1 mm).
   const Pose2D got = start.inverse() * *predicted;

@@ -153,7 +153,8 @@ TEST_F(OdometryVelocityTest, APauseIsMadeUpByATurnALineAndATurnBackingUpWhenBehi
   velocity.Add(PoseSample(1.0, Pose2D()));
   // Nothing for 20 s; then the robot is 2 m behind where it was, facing the same way.
   Status why;
-  const std::optional<VelocitySample> first = velocity.Add(PoseSample(21.0, Pose2D(-2.0, 0, 0)), &why);
+  const std::optional<VelocitySample> first =
+      velocity.Add(PoseSample(21.0, Pose2D(-2.0, 0, 0)), &why);
   ASSERT_TRUE(first.has_value()) << why.message();
   ASSERT_EQ(velocity.following().size(), 2u);
   EXPECT_EQ(velocity.catch_ups(), 1u);
