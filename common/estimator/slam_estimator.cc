@@ -10,9 +10,15 @@ namespace mrslam {
 
 namespace {
 
-// Raw scans kept for lines still to come: many laser periods of extraction delay or of
-// the scheduler's wait (a scan whose lines never come is dropped from the front).
-constexpr size_t kMaxKeptScans = 32;
+// Raw scans kept for lines still to come or waiting in the scheduler: many laser periods
+// of extraction delay, and the scheduler's wait for the odometry, which, silent, holds the
+// lines for the lag (5 s live; offline until it comes back). A scan whose lines never come
+// is dropped from the front. Lines fused without their scan get no scan match: with 32
+// kept, fr079.clf's lines after 6 s of silent odometry were. 4096 scans of 1081 beams are
+// about 18 MB.
+constexpr size_t kMaxKeptScans = 4096;
+// Lines kept while no odometry pose has come to start from.
+constexpr size_t kMaxLinesBeforeOdometry = 32;
 // Lines waiting for their scan: more than this and the scans have stopped coming here.
 constexpr size_t kMaxWaitingLines = 8;
 
@@ -138,11 +144,34 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
     }
     return why;
   }
-  Status added = scheduler_->AddInput(odometry_stream_, v->stamp, odometry.seq, v->v_w);
+  if (!odometry_velocity_.following().empty()) {
+    const slam::FastSlamOptions& fastslam = options_.fastslam();
+    const bool scans_carry = fastslam.unknown_motion_speed_mps() > 0.0 ||
+                             fastslam.unknown_motion_yaw_rate_deg_s() > 0.0;
+    if (scans_carry && newest_odometry_stamp_ &&
+        LinesBetween(*newest_odometry_stamp_, odometry.stamp)) {
+      // The scans go on carrying the pose through the pause (fused under unknown motion,
+      // see Update): its increment would count the motion twice. The next increment
+      // starts here.
+      ++odometry_pauses_tracked_;
+      if (newer) {
+        newest_odometry_stamp_ = odometry.stamp;
+        scheduler_->SetWatermark(odometry_stream_, odometry.stamp);
+      }
+      return Status::Ok();
+    }
+    pause_bridged_until_ = odometry.stamp;
+  }
+  // What the velocity tells: an increment its interval, up to this pose; a speed the
+  // hold's horizon.
+  const Time known_until =
+      *increments_ ? odometry.stamp
+                   : v->stamp + Duration::Seconds(options_.scheduler().input_hold().max_horizon_s());
+  Status added = AddOdometryInput(*v, known_until, odometry.seq);
   // A pause's step made up (increments_after_pause): the rest of it, after the first.
   for (const VelocitySample& part : odometry_velocity_.following()) {
     if (!added.ok()) break;
-    added = scheduler_->AddInput(odometry_stream_, part.stamp, odometry.seq, part.v_w);
+    added = AddOdometryInput(part, known_until, odometry.seq);
   }
   if (added.ok() && newer) {
     newest_odometry_stamp_ = odometry.stamp;
@@ -153,6 +182,32 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
     if (v->stamp < odometry.stamp) scheduler_->SetWatermark(odometry_stream_, odometry.stamp);
   }
   return added;
+}
+
+Status SlamEstimator::AddOdometryInput(const VelocitySample& v, Time known_until,
+                                       uint64_t seq) {
+  const Status added = scheduler_->AddInput(odometry_stream_, v.stamp, seq, v.v_w);
+  if (added.ok()) {
+    // A bound for a scheduler that was never advanced (Predict drops what it passed).
+    constexpr size_t kMaxKnownIntervals = 1024;
+    known_motion_.push_back({v.stamp, known_until});
+    if (known_motion_.size() > kMaxKnownIntervals) known_motion_.pop_front();
+  }
+  return added;
+}
+
+bool SlamEstimator::LinesBetween(Time after, Time before) const {
+  for (Time stamp : recent_line_stamps_) {
+    if (stamp > after && stamp < before) return true;
+  }
+  return false;
+}
+
+std::optional<Time> SlamEstimator::HeldMotionKnownUntil(Time t) {
+  // The inputs come to the hold in stamp order: the one held at t is the newest up to t.
+  while (known_motion_.size() >= 2 && known_motion_[1].stamp <= t) known_motion_.pop_front();
+  if (known_motion_.empty() || known_motion_.front().stamp > t) return std::nullopt;
+  return known_motion_.front().known_until;
 }
 
 Status SlamEstimator::AddGyro(const YawRateSample& gyro) {
@@ -181,6 +236,10 @@ Status SlamEstimator::AddLaserScan(LaserScan scan) {
 }
 
 Status SlamEstimator::AddLines(LineScan lines) {
+  // Enough to span an odometry pause's end at a laser's rate, for LinesBetween.
+  constexpr size_t kRecentLines = 64;
+  recent_line_stamps_.push_back(lines.stamp);
+  if (recent_line_stamps_.size() > kRecentLines) recent_line_stamps_.pop_front();
   if (options_.initial_pose_from_odometry() && !first_odometry_pose_ && !filter_->initialized()) {
     // The map frame is the odometry frame, which no sample has given yet: the lines wait
     // for the first odometry pose, so that live (lines fused on arrival) and offline
@@ -188,7 +247,7 @@ Status SlamEstimator::AddLines(LineScan lines) {
     // comes first. fr079.clf's first scan comes 10 ms before its first ODOM line.
     ++join_stats_.waited_for_odometry;
     before_odometry_.push_back(std::move(lines));
-    if (before_odometry_.size() > kMaxKeptScans) {
+    if (before_odometry_.size() > kMaxLinesBeforeOdometry) {
       before_odometry_.pop_front();
       ++join_stats_.dropped_before_odometry;
     }
@@ -298,7 +357,28 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
     status_ = odometry.status == HoldStatus::kEmpty ? EstimatorStatus::kInitializing
                                                     : EstimatorStatus::kDegraded;
   }
-  filter_->Predict(to, v_w, yaw_from_gyro);
+  // Past what the odometry told (its newest pose, a speed's horizon) the robot is not
+  // predicted to keep moving: the motion is unknown, which the next fused scan's prior
+  // says (in Update), so that the scans carry the pose; unless a pause's increment came
+  // that makes this stretch up. The odometry up to this step has come both live and
+  // offline (the lag covers an increment's interval), so the calls are the same. A step
+  // has one input held over it (the scheduler steps to each input's stamp).
+  const std::optional<Time> known_until = HeldMotionKnownUntil(from + (to - from) / 2);
+  if (!known_until || *known_until >= to) {
+    motion_unknown_since_.reset();
+    filter_->Predict(to, v_w, yaw_from_gyro);
+    Emit(PoseKind::kPredicted);
+    return;
+  }
+  if (*known_until > from) filter_->Predict(*known_until, v_w, yaw_from_gyro);
+  status_ = EstimatorStatus::kDegraded;
+  const bool bridged = pause_bridged_until_ && to <= *pause_bridged_until_;
+  if (bridged) {
+    motion_unknown_since_.reset();
+  } else if (!motion_unknown_since_) {
+    motion_unknown_since_ = known_until;
+  }
+  filter_->Predict(to, Eigen::Vector2d::Zero());
   Emit(PoseKind::kPredicted);
 }
 
@@ -307,6 +387,9 @@ void SlamEstimator::Update(int /*stream*/, const LineScan& scan) {
   // The raw scan of these lines, if it came (scans and lines are fused in stamp order).
   const LaserScan* raw = FindScanOfLines(&scans_, scan);
   ++(raw ? join_stats_.with_scan : join_stats_.without_scan);
+  // The odometry silent while the laser goes on: the scans carry the pose
+  // (FastSlamOptions.unknown_motion_*).
+  if (motion_unknown_since_) filter_->MarkMotionUnknown(*motion_unknown_since_);
   const slam::UpdateResult result = filter_->Update(scan, raw);
   if (raw) scans_.pop_front();
   if (on_update_) on_update_(scan, result);

@@ -95,7 +95,14 @@ class SlamEstimator : private MultirateFilter {
   // motion (OdometryVelocityOptions.jump_m).
   uint64_t odometry_jumps() const { return odometry_velocity_.jumps(); }
   // Pose increments across a pause of the odometry, applied (increments_after_pause).
-  uint64_t odometry_pauses_bridged() const { return odometry_velocity_.catch_ups(); }
+  uint64_t odometry_pauses_bridged() const {
+    return odometry_velocity_.catch_ups() - odometry_pauses_tracked_;
+  }
+  // Pauses of the odometry that the scans carried the pose through (fused under unknown
+  // motion, FastSlamOptions.unknown_motion_*): their increment is not applied again.
+  uint64_t odometry_pauses_tracked() const { return odometry_pauses_tracked_; }
+  // Scans fused while the odometry gave no motion (past its hold's horizon).
+  uint64_t unknown_motion_updates() const { return filter_->stats().unknown_motion_updates; }
   const JoinStats& join_stats() const { return join_stats_; }
   // Whether the odometry is applied as pose increments (odometry_input INCREMENTS, or
   // AUTO with pose-only samples); nullopt while AUTO has seen no odometry sample.
@@ -109,6 +116,14 @@ class SlamEstimator : private MultirateFilter {
   void EnsureInitialized(Time stamp);
   void Emit(PoseKind kind);
   Status UseIncrements(bool increments);
+  // Adds a velocity to the odometry stream (its hold), which tells the motion up to
+  // `known_until`.
+  Status AddOdometryInput(const VelocitySample& v, Time known_until, uint64_t seq);
+  // Whether lines were taken with stamps strictly between the two: the laser went on.
+  bool LinesBetween(Time after, Time before) const;
+  // Up to when the odometry input held at `t` tells the motion; nullopt before any input.
+  // Calls must come in time order.
+  std::optional<Time> HeldMotionKnownUntil(Time t);
   Status AdmitLines(LineScan lines);
   // Admits the oldest lines waiting for their scan.
   void ReleaseWaitingLines();
@@ -135,6 +150,22 @@ class SlamEstimator : private MultirateFilter {
   UpdateCallback on_update_;
   uint64_t pose_seq_ = 0;
   uint64_t refused_odometry_ = 0;
+  uint64_t odometry_pauses_tracked_ = 0;
+  // The inputs of the odometry stream not yet passed by the filter, in stamp order, and
+  // up to when each tells the motion.
+  struct KnownMotion {
+    Time stamp;
+    Time known_until;
+  };
+  std::deque<KnownMotion> known_motion_;
+  // The stamps of the newest lines taken: did the laser go on in a pause?
+  std::deque<Time> recent_line_stamps_;
+  // While the prediction steps go past what the odometry told, with the laser going on:
+  // where that ended.
+  std::optional<Time> motion_unknown_since_;
+  // The end of the newest pause whose increment was applied: up to it the motion past
+  // what the odometry told is none, not unknown, as the increment makes up all of it.
+  std::optional<Time> pause_bridged_until_;
   std::deque<LineScan> before_odometry_;  // lines before the first odometry pose
   std::optional<Pose2D> first_odometry_pose_;
   // Raw scans (AddLaserScan), oldest first, until their lines are fused.

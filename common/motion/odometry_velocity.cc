@@ -41,7 +41,6 @@ std::optional<double> OdometryVelocity::GyroRate(Time stamp) const {
 void OdometryVelocity::Reset() {
   last_stamp_.reset();
   last_pose_.reset();
-  last_velocity_.reset();
   gyro_.reset();
 }
 
@@ -77,8 +76,6 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
     return Fail(why, "first odometry pose: no increment yet");
   }
   const double dt = SecondsBetween(*previous_stamp, odometry.stamp);
-  const std::optional<VelocitySample> previous_velocity = last_velocity_;
-  last_velocity_.reset();
   const bool pause = dt > options_.max_interval_s();
   const bool catch_up = pause && options_.catch_up_s() > 0.0 &&
                         options_.increment_stamp() == OdometryVelocityOptions::START;
@@ -106,25 +103,15 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
     }
   }
   if (catch_up) {
-    // The previous velocity's ZOH ran on into the pause, up to its horizon or to this
-    // velocity's stamp: what is left of the step is made up from where it left the robot.
-    // The encoders' turn, not a gyro's: a rate says nothing of a whole pause.
+    // The step made up from the pose before the pause, whose velocity's hold the caller
+    // does not extrapolate past that pose's stamp (SlamEstimator). The encoders' turn, not
+    // a gyro's: a rate says nothing of a whole pause.
     out.stamp = odometry.stamp - Duration::Seconds(options_.catch_up_s());
-    Pose2D held_on;
-    if (previous_velocity) {
-      const Time hold_end =
-          std::min(previous_velocity->stamp + Duration::Seconds(options_.max_interval_s()),
-                   out.stamp);
-      const double extra = std::max(0.0, SecondsBetween(*previous_stamp, hold_end));
-      held_on = ArcIncrement(previous_velocity->v_w.x() * extra,
-                             previous_velocity->v_w.y() * extra);
-    }
     // Not one arc (a pause's step can turn by any angle and end anywhere): a turn on the
     // spot to face the new position (or to back up to it), a straight line to it, and a
     // turn to the new heading, each over a third of catch_up_s.
-    const Pose2D rest = held_on.inverse() * step;
-    double distance = std::hypot(rest.x, rest.y);
-    double face = distance > 0.0 ? std::atan2(rest.y, rest.x) : 0.0;
+    double distance = std::hypot(step.x, step.y);
+    double face = distance > 0.0 ? std::atan2(step.y, step.x) : 0.0;
     if (std::abs(face) > kPi / 2) {
       face = WrapAngle(face + kPi);
       distance = -distance;
@@ -132,7 +119,7 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
     const double third = options_.catch_up_s() / 3.0;
     const Eigen::Vector2d parts[3] = {{0.0, face / third},
                                       {distance / third, 0.0},
-                                      {0.0, WrapAngle(rest.theta - face) / third}};
+                                      {0.0, WrapAngle(step.theta - face) / third}};
     for (int k = 0; k < 3; ++k) {
       VelocitySample part;
       part.stamp = out.stamp + Duration::Seconds(k * third);
@@ -144,7 +131,6 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
       }
     }
     ++catch_ups_;
-    last_velocity_ = following_.back();
     return out;
   }
   // The rotation of the arc: the gyro's when present, else the encoders'.
@@ -156,7 +142,6 @@ std::optional<VelocitySample> OdometryVelocity::Add(const OdometrySample& odomet
   } else if (options_.increment_stamp() == OdometryVelocityOptions::START) {
     out.stamp = *previous_stamp;
   }
-  last_velocity_ = out;
   return out;
 }
 

@@ -63,8 +63,6 @@ class OdometryVelocity {
   std::optional<Time> last_stamp_;
   std::optional<Pose2D> last_pose_;
   std::optional<YawRateSample> gyro_;
-  // The velocity given last from a pose increment, whose hold a pause ran on in.
-  std::optional<VelocitySample> last_velocity_;
   std::vector<VelocitySample> following_;
   uint64_t jumps_ = 0;
   uint64_t catch_ups_ = 0;

@@ -107,7 +107,7 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
   time_ = stamp;
   delta_ = Pose2D();
   delta_covariance_.setZero();
-  travelled_ = turned_ = 0.0;
+  travelled_ = turned_ = unknown_s_ = 0.0;
   first_update_ = true;
   pending_.clear();
   best_ = 0;
@@ -136,6 +136,20 @@ void FastSlam::Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro) 
   odometer_ += std::abs(v_w.x()) * dt;
   turned_ += std::abs(v_w.y()) * dt;
   time_ = to;
+}
+
+void FastSlam::MarkMotionUnknown(Time since) {
+  const double speed = options_.unknown_motion_speed_mps();
+  const double yaw_rate = DegToRad(options_.unknown_motion_yaw_rate_deg_s());
+  if (!initialized_ || (speed <= 0.0 && yaw_rate <= 0.0)) return;
+  const double unknown = SecondsBetween(std::max(since, last_fused_time_), time_);
+  if (!(unknown > unknown_s_)) return;
+  // A bound, not a random walk: in t seconds the robot is within speed * t, so the sigma
+  // (not the variance) grows linearly with the time unknown.
+  const double grown = unknown * unknown - unknown_s_ * unknown_s_;
+  delta_covariance_.diagonal() += Eigen::Vector3d(speed * speed * grown, speed * speed * grown,
+                                                  yaw_rate * yaw_rate * grown);
+  unknown_s_ = unknown;
 }
 
 double FastSlam::EndPointHeadingVariance(double segment_length) const {
@@ -497,7 +511,8 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   result.line_sigma_rho = line_noise_.sigma_rho();
   result.line_sigma_theta = line_noise_.sigma_theta();
   const bool moved = travelled_ >= options_.min_update_translation_m() ||
-                     turned_ >= DegToRad(options_.min_update_rotation_deg());
+                     turned_ >= DegToRad(options_.min_update_rotation_deg()) ||
+                     unknown_s_ > 0.0;
   if (!first_update_ && !moved) {
     pending_.push_back({lines.stamp, delta_});
     result.landmarks = BestLandmarkCount();
@@ -506,6 +521,7 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   first_update_ = false;
   result.fused = true;
   ++stats_.updates;
+  if (unknown_s_ > 0.0) ++stats_.unknown_motion_updates;
   // Initialize left no reference scan, so the first fused scan only becomes one.
   current_points_.reset();
   if (scan && (options_.scan_match().enabled() || options_.map_match().enabled())) {
@@ -561,7 +577,7 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   }
   delta_ = Pose2D();
   delta_covariance_.setZero();
-  travelled_ = turned_ = 0.0;
+  travelled_ = turned_ = unknown_s_ = 0.0;
 
   std::vector<double> log_weights(particles_.size());
   for (size_t k = 0; k < particles_.size(); ++k) log_weights[k] = particles_[k].log_weight;

@@ -67,6 +67,8 @@ struct FastSlamStats {
   // those where it was tried and refused, summed over particles.
   uint64_t map_matches = 0;
   uint64_t map_match_refusals = 0;
+  // Fused scans whose motion was unknown (MarkMotionUnknown since the scan before).
+  uint64_t unknown_motion_updates = 0;
 };
 
 struct UpdateResult {
@@ -112,6 +114,12 @@ class FastSlam {
   // Moves the set from the current time to `to` with the input v_w = (v, w) held over the
   // step. A step that does not advance time is ignored.
   void Predict(Time to, const Eigen::Vector2d& v_w, bool yaw_from_gyro = false);
+  // Says that the motion since `since` (or since the last fused scan, if later) up to the
+  // current time is unknown (the odometry silent): the motion's covariance grows by
+  // FastSlamOptions.unknown_motion_* times that time, and the next Update fuses its scan
+  // whatever the motion. Call it before that Update; again, it widens to the new time.
+  // Nothing with those options 0.
+  void MarkMotionUnknown(Time since);
 
   // Fuses one scan's lines (laser frame, LineScan::robot_from_laser gives the mounting)
   // at the current time, which should be lines.stamp. `scan`, when given, tells which
@@ -252,6 +260,7 @@ class FastSlam {
   double travelled_ = 0.0;  // m since the last fused scan
   double turned_ = 0.0;     // rad since the last fused scan
   double odometer_ = 0.0;   // m since the start
+  double unknown_s_ = 0.0;  // s of unknown motion (MarkMotionUnknown) widened for so far
   bool first_update_ = true;
   std::vector<StampedOffset> pending_;  // scans since the last fused one
   int best_ = 0;

@@ -545,6 +545,8 @@ void EstimatorService::PublishHealth(bool force) {
          static_cast<double>(estimator_->join_stats().waited_for_odometry)},
         {"odometry_jumps", static_cast<double>(estimator_->odometry_jumps())},
         {"odometry_pauses_bridged", static_cast<double>(estimator_->odometry_pauses_bridged())},
+        {"odometry_pauses_tracked", static_cast<double>(estimator_->odometry_pauses_tracked())},
+        {"unknown_motion_updates", static_cast<double>(estimator_->unknown_motion_updates())},
         {"odometry_as_increments",
          estimator_->odometry_as_increments().value_or(false) ? 1.0 : 0.0},
         {"lost_odometry", static_cast<double>(monitor_.lost(kOdometry))},

@@ -193,6 +193,80 @@ TEST(SlamEstimatorTest, AnIncrementAcrossAPauseIsAppliedInFull) {
   EXPECT_GT((lost.translation() - truth.translation()).norm(), 1.0);
 }
 
+// Drives along x at 0.25 m/s for 20 s with pose odometry every 0.1 s, silent from 4 to
+// 14 s, and the room's lines every 0.2 s throughout; `unknown_motion` sets
+// FastSlamOptions.unknown_motion_*. Returns the largest position error of the updated
+// poses in the silence and the final one.
+struct SilenceRun {
+  double worst_in_silence_m = 0.0;
+  double final_m = 0.0;
+  uint64_t tracked = 0;
+  uint64_t bridged = 0;
+  uint64_t unknown_motion_updates = 0;
+};
+SilenceRun DriveThroughAnOdometrySilence(bool unknown_motion) {
+  EstimatorOptions options = StartedOffByTenCentimetres();
+  options.set_initial_y_m(0.0);
+  options.set_initial_pose_from_odometry(true);
+  options.mutable_scheduler()->set_max_lag_s(3600);  // as offline
+  if (unknown_motion) {
+    options.mutable_fastslam()->set_unknown_motion_speed_mps(1.0);
+    options.mutable_fastslam()->set_unknown_motion_yaw_rate_deg_s(90.0);
+  }
+  Status status;
+  auto estimator = SlamEstimator::Create(options, nullptr, &status);
+  EXPECT_TRUE(estimator) << status.message();
+  SilenceRun run;
+  estimator->SetPoseCallback([&](const PoseEstimate& p) {
+    const double t = p.stamp.seconds();
+    if (p.kind != PoseKind::kUpdated || t <= 4.0 || t >= 14.0) return;
+    const double error = (p.map_from_robot.translation() - Eigen::Vector2d(0.25 * t, 0)).norm();
+    run.worst_in_silence_m = std::max(run.worst_in_silence_m, error);
+  });
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.1 * k;
+    const Pose2D truth(0.25 * t, 0.0, 0.0);
+    if (t < 4.0 - 1e-9 || t > 14.0 + 1e-9) {
+      OdometrySample odometry;
+      odometry.stamp = Time::FromSeconds(t);
+      odometry.seq = k;
+      odometry.odom_from_robot = truth;
+      (void)estimator->AddOdometry(odometry);
+    }
+    if (k % 2 == 0) {
+      LineScan lines = SeeWalls(kRoom, truth, Time::FromSeconds(t));
+      lines.seq = k / 2;
+      (void)estimator->AddLines(std::move(lines));
+    }
+  }
+  estimator->Flush();
+  run.final_m = (estimator->filter().Estimate().map_from_robot.translation() -
+                 Eigen::Vector2d(5.0, 0.0))
+                    .norm();
+  run.tracked = estimator->odometry_pauses_tracked();
+  run.bridged = estimator->odometry_pauses_bridged();
+  run.unknown_motion_updates = estimator->unknown_motion_updates();
+  return run;
+}
+
+TEST(SlamEstimatorTest, TheScansCarryThePoseWhileTheOdometryIsSilent) {
+  const SilenceRun carried = DriveThroughAnOdometrySilence(true);
+  EXPECT_LT(carried.worst_in_silence_m, 0.1);
+  EXPECT_LT(carried.final_m, 0.1);
+  EXPECT_EQ(carried.tracked, 1u);
+  EXPECT_EQ(carried.bridged, 0u) << "the pause's increment is not applied on top";
+  EXPECT_GE(carried.unknown_motion_updates, 45u);  // every scan of the 10 s
+
+  // Off: the pose stands still in the silence (2.5 m behind at its end) and the pause's
+  // increment makes the motion up when the odometry is back.
+  const SilenceRun held = DriveThroughAnOdometrySilence(false);
+  EXPECT_GT(held.worst_in_silence_m, 2.0);
+  EXPECT_LT(held.final_m, 0.1);
+  EXPECT_EQ(held.tracked, 0u);
+  EXPECT_EQ(held.bridged, 1u);
+  EXPECT_EQ(held.unknown_motion_updates, 0u);
+}
+
 TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
   // The same poses, but from the sixth on the driver has restarted: they are in a frame
   // whose origin is where the robot was then, turned by 1 rad.
@@ -229,7 +303,7 @@ TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
   const Pose2D after =
       RelativePose(*original[6].odom_from_robot, *original.back().odom_from_robot);
   const Pose2D expected = before * after;
-  // The hold carries the last velocity on over the jump's 1 ms (0.1 mm).
+  // Over the jump's 1 ms the robot is not predicted to move (0.1 mm).
   const Pose2D got = start.inverse() * *predicted;
   EXPECT_NEAR(got.x, expected.x, 1e-3);
   EXPECT_NEAR(got.y, expected.y, 1e-3);

@@ -91,6 +91,46 @@ TEST_F(FastSlamTest, SubstepsMakeTheMotionCovarianceIndependentOfTheSplit) {
   EXPECT_NEAR(covariance(3)(0, 0), covariance(1)(0, 0), 0.01 * covariance(1)(0, 0));
 }
 
+TEST_F(FastSlamTest, UnknownMotionWidensThePriorByASpeedTimesTheTime) {
+  options_.set_unknown_motion_speed_mps(1.0);
+  options_.set_unknown_motion_yaw_rate_deg_s(90.0);
+  options_.set_min_update_translation_m(0.2);
+  auto slam = Make(FastSlamOptions::FASTSLAM2, 1);
+  slam->Initialize(Time::FromSeconds(0), Pose2D());
+  ASSERT_TRUE(slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0))).fused);
+  // Standing still for 2 s, the motion unknown since 0.5 s: a sigma of 1.5 m and 135 deg.
+  slam->Predict(Time::FromSeconds(2), Eigen::Vector2d::Zero());
+  slam->MarkMotionUnknown(Time::FromSeconds(0.5));
+  // (Plus the motion model's noise over time, which is far smaller.)
+  EXPECT_NEAR(std::sqrt(slam->motion_covariance()(0, 0)), 1.5, 1e-4);
+  EXPECT_NEAR(std::sqrt(slam->motion_covariance()(1, 1)), 1.5, 1e-4);
+  EXPECT_NEAR(RadToDeg(std::sqrt(slam->motion_covariance()(2, 2))), 135.0, 1e-3);
+  // Marked again later: widened to the new time, not by the whole time twice.
+  slam->Predict(Time::FromSeconds(3), Eigen::Vector2d::Zero());
+  slam->MarkMotionUnknown(Time::FromSeconds(0.5));
+  EXPECT_NEAR(std::sqrt(slam->motion_covariance()(0, 0)), 2.5, 1e-4);
+  // No motion, yet the scan is fused (the trigger counts motion), under that prior.
+  const UpdateResult fused = slam->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(3)));
+  EXPECT_TRUE(fused.fused);
+  EXPECT_EQ(slam->stats().unknown_motion_updates, 1u);
+  EXPECT_NEAR(slam->Estimate().map_from_robot.translation().norm(), 0.0, 0.3);
+  // Counted from the fused scan on, not from `since`.
+  slam->Predict(Time::FromSeconds(3.5), Eigen::Vector2d::Zero());
+  slam->MarkMotionUnknown(Time::FromSeconds(0.5));
+  EXPECT_NEAR(std::sqrt(slam->motion_covariance()(0, 0)), 0.5, 1e-4);
+
+  // Off (the default): the mark does nothing, and standing still fuses nothing.
+  options_.set_unknown_motion_speed_mps(0.0);
+  options_.set_unknown_motion_yaw_rate_deg_s(0.0);
+  auto off = Make(FastSlamOptions::FASTSLAM2, 1);
+  off->Initialize(Time::FromSeconds(0), Pose2D());
+  ASSERT_TRUE(off->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(0))).fused);
+  off->Predict(Time::FromSeconds(2), Eigen::Vector2d::Zero());
+  off->MarkMotionUnknown(Time::FromSeconds(0.5));
+  EXPECT_LT(off->motion_covariance()(0, 0), 1e-4);
+  EXPECT_FALSE(off->Update(SeeWalls(kRoom, Pose2D(), Time::FromSeconds(2))).fused);
+}
+
 TEST_F(FastSlamTest, ScanMatchingCorrectsABiasedOdometry) {
   // The odometry says 0.5 m/s where the robot drives 0.4 m/s. FastSLAM 1.0 draws from the
   // motion alone, so only scan matching of the raw beams can take the bias out.
