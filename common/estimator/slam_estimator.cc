@@ -1,5 +1,6 @@
 #include "common/estimator/slam_estimator.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "common/config/options_loader.h"
@@ -148,8 +149,9 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
     const slam::FastSlamOptions& fastslam = options_.fastslam();
     const bool scans_carry = fastslam.unknown_motion_speed_mps() > 0.0 ||
                              fastslam.unknown_motion_yaw_rate_deg_s() > 0.0;
+    Time checked = newest_odometry_stamp_.value_or(Time());
     if (scans_carry && newest_odometry_stamp_ &&
-        LinesBetween(*newest_odometry_stamp_, odometry.stamp)) {
+        LinesCover(*newest_odometry_stamp_, odometry.stamp, &checked)) {
       // The scans go on carrying the pose through the pause (fused under unknown motion,
       // see Update): its increment would count the motion twice. The next increment
       // starts here.
@@ -196,11 +198,16 @@ Status SlamEstimator::AddOdometryInput(const VelocitySample& v, Time known_until
   return added;
 }
 
-bool SlamEstimator::LinesBetween(Time after, Time before) const {
-  for (Time stamp : recent_line_stamps_) {
-    if (stamp > after && stamp < before) return true;
+bool SlamEstimator::LinesCover(Time after, Time until, Time* checked) const {
+  const Duration gap = Duration::Seconds(options_.unknown_motion_max_line_gap_s());
+  Time previous = std::max(after, *checked);
+  auto it = std::upper_bound(line_stamps_.begin(), line_stamps_.end(), previous);
+  for (; it != line_stamps_.end() && *it <= until; ++it) {
+    if (*it - previous > gap) return false;
+    previous = *it;
   }
-  return false;
+  *checked = previous;
+  return until - previous <= gap;
 }
 
 std::optional<Time> SlamEstimator::HeldMotionKnownUntil(Time t) {
@@ -236,10 +243,12 @@ Status SlamEstimator::AddLaserScan(LaserScan scan) {
 }
 
 Status SlamEstimator::AddLines(LineScan lines) {
-  // Enough to span an odometry pause's end at a laser's rate, for LinesBetween.
-  constexpr size_t kRecentLines = 64;
-  recent_line_stamps_.push_back(lines.stamp);
-  if (recent_line_stamps_.size() > kRecentLines) recent_line_stamps_.pop_front();
+  // An hour of a 20 Hz laser (1 MB): the longest odometry pause the scans can be found
+  // to have covered.
+  constexpr size_t kMaxLineStamps = 1 << 16;
+  line_stamps_.insert(std::upper_bound(line_stamps_.begin(), line_stamps_.end(), lines.stamp),
+                      lines.stamp);
+  if (line_stamps_.size() > kMaxLineStamps) line_stamps_.pop_front();
   if (options_.initial_pose_from_odometry() && !first_odometry_pose_ && !filter_->initialized()) {
     // The map frame is the odometry frame, which no sample has given yet: the lines wait
     // for the first odometry pose, so that live (lines fused on arrival) and offline
@@ -366,6 +375,7 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
   const std::optional<Time> known_until = HeldMotionKnownUntil(from + (to - from) / 2);
   if (!known_until || *known_until >= to) {
     motion_unknown_since_.reset();
+    scans_lost_pose_ = false;
     filter_->Predict(to, v_w, yaw_from_gyro);
     Emit(PoseKind::kPredicted);
     return;
@@ -373,7 +383,9 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
   if (*known_until > from) filter_->Predict(*known_until, v_w, yaw_from_gyro);
   status_ = EstimatorStatus::kDegraded;
   const bool bridged = pause_bridged_until_ && to <= *pause_bridged_until_;
-  if (bridged) {
+  if (!motion_unknown_since_) coverage_checked_ = *known_until;
+  if (bridged || scans_lost_pose_ || !LinesCover(*known_until, to, &coverage_checked_)) {
+    scans_lost_pose_ = !bridged;
     motion_unknown_since_.reset();
   } else if (!motion_unknown_since_) {
     motion_unknown_since_ = known_until;

@@ -101,8 +101,10 @@ class SlamEstimator : private MultirateFilter {
   // Pauses of the odometry that the scans carried the pose through (fused under unknown
   // motion, FastSlamOptions.unknown_motion_*): their increment is not applied again.
   uint64_t odometry_pauses_tracked() const { return odometry_pauses_tracked_; }
-  // Scans fused while the odometry gave no motion (past its hold's horizon).
+  // Scans fused while the odometry gave no motion (past what it told), since the start.
   uint64_t unknown_motion_updates() const { return filter_->stats().unknown_motion_updates; }
+  // Whether the filter is now past what the odometry told, with the scans to carry it.
+  bool motion_unknown() const { return motion_unknown_since_.has_value(); }
   const JoinStats& join_stats() const { return join_stats_; }
   // Whether the odometry is applied as pose increments (odometry_input INCREMENTS, or
   // AUTO with pose-only samples); nullopt while AUTO has seen no odometry sample.
@@ -119,8 +121,10 @@ class SlamEstimator : private MultirateFilter {
   // Adds a velocity to the odometry stream (its hold), which tells the motion up to
   // `known_until`.
   Status AddOdometryInput(const VelocitySample& v, Time known_until, uint64_t seq);
-  // Whether lines were taken with stamps strictly between the two: the laser went on.
-  bool LinesBetween(Time after, Time before) const;
+  // Whether the lines taken cover (after, until]: none of their stamps, nor `after` or
+  // `until`, further apart than unknown_motion_max_line_gap_s. From `*checked` (a line's
+  // stamp, or `after`) on, which it moves up to the newest line checked.
+  bool LinesCover(Time after, Time until, Time* checked) const;
   // Up to when the odometry input held at `t` tells the motion; nullopt before any input.
   // Calls must come in time order.
   std::optional<Time> HeldMotionKnownUntil(Time t);
@@ -158,11 +162,16 @@ class SlamEstimator : private MultirateFilter {
     Time known_until;
   };
   std::deque<KnownMotion> known_motion_;
-  // The stamps of the newest lines taken: did the laser go on in a pause?
-  std::deque<Time> recent_line_stamps_;
-  // While the prediction steps go past what the odometry told, with the laser going on:
-  // where that ended.
+  // The stamps of the lines taken, in order, the newest kMaxLineStamps: did the laser go
+  // on in a pause?
+  std::deque<Time> line_stamps_;
+  // While the prediction steps go past what the odometry told, with the scans covering
+  // it (LinesCover): where that ended, and the newest line checked.
   std::optional<Time> motion_unknown_since_;
+  Time coverage_checked_;
+  // Past what the odometry told, the scans stopped covering: until the odometry is back,
+  // the motion is left to the pause's increment.
+  bool scans_lost_pose_ = false;
   // The end of the newest pause whose increment was applied: up to it the motion past
   // what the odometry told is none, not unknown, as the increment makes up all of it.
   std::optional<Time> pause_bridged_until_;

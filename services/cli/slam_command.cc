@@ -271,7 +271,7 @@ void PrintSummary(const EstimatorOptions& options, const SlamEstimator& estimato
   if (estimator.unknown_motion_updates() > 0) {
     std::fprintf(stderr,
                  "mrslam slam: warning: %llu scans fused with the odometry silent past its "
-                 "hold's horizon (motion unknown, FastSlamOptions.unknown_motion_*); %llu "
+                 "newest sample (motion unknown, FastSlamOptions.unknown_motion_*); %llu "
                  "odometry pauses carried through by the scans, their increments not applied\n",
                  static_cast<unsigned long long>(estimator.unknown_motion_updates()),
                  static_cast<unsigned long long>(estimator.odometry_pauses_tracked()));

@@ -484,7 +484,11 @@ void EstimatorService::PublishHealth(bool force) {
   if (estimator_ && estimator_->status() == EstimatorStatus::kDegraded) {
     report.state = ServiceState::kDegraded;
     report.message += std::string(report.message.empty() ? "" : "; ") +
-                      "odometry hold past its horizon: pose held";
+                      (estimator_->motion_unknown()
+                           ? "no odometry past its newest sample: the scans carry the pose (" +
+                                 std::to_string(estimator_->unknown_motion_updates()) +
+                                 " fused so)"
+                           : std::string("no odometry past its newest sample: pose held"));
   } else if (held_poses_ > 0) {
     report.state = ServiceState::kDegraded;
     report.message += std::string(report.message.empty() ? "" : "; ") +

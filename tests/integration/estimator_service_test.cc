@@ -12,6 +12,7 @@
 #include "common/estimator/estimator_config.h"
 #include "tests/support/service_processes.h"
 #include "tests/support/test_domains.h"
+#include "tests/support/wall_world.h"
 
 namespace mrslam {
 namespace {
@@ -103,15 +104,26 @@ class SensorPeer {
   EstimatorService* service_;
 };
 
+// The service with the shipped options on the test's own domain, and its peer.
+struct ServiceUnderTest {
+  explicit ServiceUnderTest(int domain)
+      : options(ShippedOptions(domain)),
+        participant(domain, testing::LoopbackConfig()),
+        service(options, participant),
+        peer(domain, &service) {}
+  const EstimatorServiceOptions options;
+  dds::Participant participant;
+  EstimatorService service;
+  SensorPeer peer;
+};
+
 // A starved estimator (descheduled while a replay ran on) wakes to a backlog of reliable
 // samples and, the clock being best effort and keep last 1, to the newest clock tick only.
 // Every sample is taken: none is "from the future" of a clock that only lagged.
 TEST(EstimatorServiceTest, AWakeWithABacklogOfSamplesAndTheNewestClockTickLosesNothing) {
-  constexpr int kDomain = testing::kEstimatorInProcessDomain;
-  const EstimatorServiceOptions options = ShippedOptions(kDomain);
-  dds::Participant participant(kDomain, testing::LoopbackConfig());
-  EstimatorService service(options, participant);
-  SensorPeer peer(kDomain, &service);
+  ServiceUnderTest under_test(testing::kEstimatorInProcessDomain);
+  EstimatorService& service = under_test.service;
+  SensorPeer& peer = under_test.peer;
   ASSERT_TRUE(peer.Matched());
   // The data time the service has reached before it starves.
   const Time t0 = Time::FromSeconds(100.0);
@@ -140,11 +152,9 @@ TEST(EstimatorServiceTest, AWakeWithABacklogOfSamplesAndTheNewestClockTickLosesN
 // hour ahead, odometry at 50 m/s and 20 rad/s, lines 10 km away. None of it is taken, each
 // is counted, and the real data goes on being fused.
 TEST(EstimatorServiceTest, AForgedClockAndImplausibleInputsAreRefusedAndRealDataGoesOn) {
-  constexpr int kDomain = testing::kForgedInputsDomain;
-  const EstimatorServiceOptions options = ShippedOptions(kDomain);
-  dds::Participant participant(kDomain, testing::LoopbackConfig());
-  EstimatorService service(options, participant);
-  SensorPeer peer(kDomain, &service);
+  ServiceUnderTest under_test(testing::kForgedInputsDomain);
+  EstimatorService& service = under_test.service;
+  SensorPeer& peer = under_test.peer;
   ASSERT_TRUE(peer.Matched());
 
   uint64_t odometry_seq = 0, clock_seq = 0;
@@ -193,11 +203,9 @@ TEST(EstimatorServiceTest, AForgedClockAndImplausibleInputsAreRefusedAndRealData
 // The estimator takes that step for a reset of the odometry's frame, not for motion, and
 // goes on from the new frame's poses.
 TEST(EstimatorServiceTest, AnOdometryDriverRestartIsNotTakenAsMotion) {
-  constexpr int kDomain = testing::kOdometryResetDomain;
-  const EstimatorServiceOptions options = ShippedOptions(kDomain);
-  dds::Participant participant(kDomain, testing::LoopbackConfig());
-  EstimatorService service(options, participant);
-  SensorPeer peer(kDomain, &service);
+  ServiceUnderTest under_test(testing::kOdometryResetDomain);
+  EstimatorService& service = under_test.service;
+  SensorPeer& peer = under_test.peer;
   ASSERT_TRUE(peer.Matched());
 
   uint64_t seq = 0;
@@ -217,14 +225,59 @@ TEST(EstimatorServiceTest, AnOdometryDriverRestartIsNotTakenAsMotion) {
   EXPECT_EQ(service.inputs().input("mrslam/odometry").received, seq);
 }
 
+// The odometry driver goes silent for 10 s while the laser goes on: the scans carry the
+// pose through it (the estimator's health says so), and when the odometry is back its
+// pause's increment is not applied on top.
+TEST(EstimatorServiceTest, AnOdometrySilenceIsCarriedByTheScans) {
+  ServiceUnderTest under_test(testing::kOdometrySilenceDomain);
+  EstimatorService& service = under_test.service;
+  SensorPeer& peer = under_test.peer;
+  ASSERT_TRUE(peer.Matched());
+  const std::vector<testing::Wall> room = {
+      {{-4, -3}, {8, -3}}, {{8, -3}, {8, 4}}, {{8, 4}, {-4, 4}}, {{-4, 4}, {-4, -3}},
+      {{1, 1}, {2, 1}},    {{2, 1}, {2, 2}}};
+  const Time t0 = Time::FromSeconds(100.0);
+  bool carried_in_silence = false;
+  uint64_t odometry_seq = 0;
+  // 0.25 m/s along x: odometry poses every 0.1 s, silent from 4 to 14 s; lines every 0.2 s.
+  for (int k = 0; k <= 200; ++k) {
+    const Time t = t0 + Duration::Milliseconds(100 * k);
+    const Pose2D truth(0.025 * k, 0.0, 0.0);
+    ASSERT_TRUE(peer.Tick(t, k));
+    if (k < 40 || k > 140) {
+      ASSERT_TRUE(peer.DriveTo(t, odometry_seq++, truth));
+    }
+    if (k % 2 == 0) {
+      LineScan lines = testing::SeeWalls(room, truth, t);
+      lines.seq = k / 2;
+      ASSERT_TRUE(peer.See(lines));
+    }
+    if (k % 5 == 4) peer.Spin();
+    if (k == 130) {
+      ASSERT_NE(service.estimator(), nullptr);
+      carried_in_silence = service.estimator()->motion_unknown() &&
+                           service.estimator()->status() == EstimatorStatus::kDegraded;
+    }
+  }
+  peer.Spin();
+  ASSERT_NE(service.estimator(), nullptr);
+  EXPECT_TRUE(carried_in_silence) << "the health would not say that the scans carry the pose";
+  EXPECT_GE(service.estimator()->unknown_motion_updates(), 30u);
+  EXPECT_EQ(service.estimator()->odometry_pauses_tracked(), 1u);
+  EXPECT_EQ(service.estimator()->odometry_pauses_bridged(), 0u);
+  // The filter lags the data by the lag: where it is, against where the robot was then.
+  const PoseEstimate estimate = service.estimator()->filter().Estimate();
+  const double expected_x = 0.25 * SecondsBetween(t0, estimate.stamp);
+  EXPECT_NEAR(estimate.map_from_robot.x, expected_x, 0.15);
+  EXPECT_NEAR(estimate.map_from_robot.y, 0.0, 0.15);
+}
+
 // A replay started over (or a sensor clock reset): after a run of samples from the far
 // past, the estimator starts again at their time instead of refusing them for good.
 TEST(EstimatorServiceTest, SensorsWhoseTimeJumpsBackAreFollowedAfterARun) {
-  constexpr int kDomain = testing::kJumpBackDomain;
-  const EstimatorServiceOptions options = ShippedOptions(kDomain);
-  dds::Participant participant(kDomain, testing::LoopbackConfig());
-  EstimatorService service(options, participant);
-  SensorPeer peer(kDomain, &service);
+  ServiceUnderTest under_test(testing::kJumpBackDomain);
+  EstimatorService& service = under_test.service;
+  SensorPeer& peer = under_test.peer;
   ASSERT_TRUE(peer.Matched());
   uint64_t seq = 0;
   auto sample = [&](double t) {
@@ -233,7 +286,7 @@ TEST(EstimatorServiceTest, SensorsWhoseTimeJumpsBackAreFollowedAfterARun) {
   };
   for (int k = 0; k < 10; ++k) sample(500.0 + 0.1 * k);
   peer.Spin();
-  const int run = options.rebase_after_samples();
+  const int run = under_test.options.rebase_after_samples();
   for (int k = 0; k < run + 10; ++k) {
     sample(1.0 + 0.1 * k);
     if (k % 5 == 4) peer.Spin();

@@ -50,6 +50,7 @@ enum TestDomain : int {
   kEvalSuiteDomain = 158,  // tests/system/eval_suite_test.sh (tests/system/CMakeLists.txt)
   kMultirateStudyDomain = 159,  // tests/system/multirate_study_test.sh (the same)
   kOdometryResetDomain = 160,
+  kOdometrySilenceDomain = 161,
 };
 
 // deploy/cyclonedds/loopback.xml with the participant lease set to `lease` (e.g. "1s"),

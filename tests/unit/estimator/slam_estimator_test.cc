@@ -194,9 +194,9 @@ TEST(SlamEstimatorTest, AnIncrementAcrossAPauseIsAppliedInFull) {
 }
 
 // Drives along x at 0.25 m/s for 20 s with pose odometry every 0.1 s, silent from 4 to
-// 14 s, and the room's lines every 0.2 s throughout; `unknown_motion` sets
-// FastSlamOptions.unknown_motion_*. Returns the largest position error of the updated
-// poses in the silence and the final one.
+// 14 s, and the room's lines every 0.2 s throughout (`laser_silent_too`: none from 4 to
+// 13.8 s); `unknown_motion` sets FastSlamOptions.unknown_motion_*. Returns the largest
+// position error of the updated poses in the silence and the final one.
 struct SilenceRun {
   double worst_in_silence_m = 0.0;
   double final_m = 0.0;
@@ -204,7 +204,7 @@ struct SilenceRun {
   uint64_t bridged = 0;
   uint64_t unknown_motion_updates = 0;
 };
-SilenceRun DriveThroughAnOdometrySilence(bool unknown_motion) {
+SilenceRun DriveThroughAnOdometrySilence(bool unknown_motion, bool laser_silent_too = false) {
   EstimatorOptions options = StartedOffByTenCentimetres();
   options.set_initial_y_m(0.0);
   options.set_initial_pose_from_odometry(true);
@@ -233,7 +233,7 @@ SilenceRun DriveThroughAnOdometrySilence(bool unknown_motion) {
       odometry.odom_from_robot = truth;
       (void)estimator->AddOdometry(odometry);
     }
-    if (k % 2 == 0) {
+    if (k % 2 == 0 && !(laser_silent_too && t > 4.0 && t < 13.7)) {
       LineScan lines = SeeWalls(kRoom, truth, Time::FromSeconds(t));
       lines.seq = k / 2;
       (void)estimator->AddLines(std::move(lines));
@@ -265,6 +265,14 @@ TEST(SlamEstimatorTest, TheScansCarryThePoseWhileTheOdometryIsSilent) {
   EXPECT_EQ(held.tracked, 0u);
   EXPECT_EQ(held.bridged, 1u);
   EXPECT_EQ(held.unknown_motion_updates, 0u);
+
+  // The laser silent too but for one scan at the end: the scans did not cover the pause
+  // (a prior 10 s wide would not hold the pose); its increment makes the motion up.
+  const SilenceRun blind = DriveThroughAnOdometrySilence(true, /*laser_silent_too=*/true);
+  EXPECT_LT(blind.final_m, 0.1);
+  EXPECT_EQ(blind.tracked, 0u);
+  EXPECT_EQ(blind.bridged, 1u);
+  EXPECT_EQ(blind.unknown_motion_updates, 0u);
 }
 
 TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
