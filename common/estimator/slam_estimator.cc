@@ -372,8 +372,13 @@ void SlamEstimator::Predict(Time from, Time to, const std::vector<HeldInput>& in
   // that makes this stretch up. The odometry up to this step has come both live and
   // offline (the lag covers an increment's interval), so the calls are the same. A step
   // has one input held over it (the scheduler steps to each input's stamp).
-  const std::optional<Time> known_until = HeldMotionKnownUntil(from + (to - from) / 2);
-  if (!known_until || *known_until >= to) {
+  // Single rate holds the input taken at the step's start over the whole laser period
+  // (the article's baseline): the step is past what the odometry told only if its start
+  // already was.
+  const bool single_rate = options_.scheduler().rate_mode() == SchedulerOptions::SINGLE_RATE;
+  const std::optional<Time> known_until =
+      HeldMotionKnownUntil(single_rate ? from : from + (to - from) / 2);
+  if (!known_until || *known_until >= (single_rate ? from : to)) {
     motion_unknown_since_.reset();
     scans_lost_pose_ = false;
     filter_->Predict(to, v_w, yaw_from_gyro);

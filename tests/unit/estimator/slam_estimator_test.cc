@@ -200,12 +200,24 @@ TEST(SlamEstimatorTest, AnIncrementAcrossAPauseIsAppliedInFull) {
 struct SilenceRun {
   double worst_in_silence_m = 0.0;
   double final_m = 0.0;
+  Pose2D final;
   uint64_t tracked = 0;
   uint64_t bridged = 0;
   uint64_t unknown_motion_updates = 0;
 };
-SilenceRun DriveThroughAnOdometrySilence(bool unknown_motion, bool laser_silent_too = false) {
+struct SilenceCase {
+  bool unknown_motion = true;
+  bool laser_silent_too = false;
+  bool single_rate = false;
+  bool silent = true;      // false: no silence at all
+  int odometry_every = 1;  // odometry poses every this many 0.1 s
+  int steps = 200;         // of 0.1 s
+  double odometry_offset_s = 0.0;  // the odometry's stamps after the lines'
+};
+SilenceRun DriveThroughAnOdometrySilence(const SilenceCase& c) {
+  const bool unknown_motion = c.unknown_motion;
   EstimatorOptions options = StartedOffByTenCentimetres();
+  if (c.single_rate) options.mutable_scheduler()->set_rate_mode(SchedulerOptions::SINGLE_RATE);
   options.set_initial_y_m(0.0);
   options.set_initial_pose_from_odometry(true);
   options.mutable_scheduler()->set_max_lag_s(3600);  // as offline
@@ -223,26 +235,25 @@ SilenceRun DriveThroughAnOdometrySilence(bool unknown_motion, bool laser_silent_
     const double error = (p.map_from_robot.translation() - Eigen::Vector2d(0.25 * t, 0)).norm();
     run.worst_in_silence_m = std::max(run.worst_in_silence_m, error);
   });
-  for (int k = 0; k <= 200; ++k) {
+  for (int k = 0; k <= c.steps; ++k) {
     const double t = 0.1 * k;
     const Pose2D truth(0.25 * t, 0.0, 0.0);
-    if (t < 4.0 - 1e-9 || t > 14.0 + 1e-9) {
+    if ((!c.silent || t < 4.0 - 1e-9 || t > 14.0 + 1e-9) && k % c.odometry_every == 0) {
       OdometrySample odometry;
-      odometry.stamp = Time::FromSeconds(t);
+      odometry.stamp = Time::FromSeconds(t + c.odometry_offset_s);
       odometry.seq = k;
-      odometry.odom_from_robot = truth;
+      odometry.odom_from_robot = Pose2D(0.25 * (t + c.odometry_offset_s), 0.0, 0.0);
       (void)estimator->AddOdometry(odometry);
     }
-    if (k % 2 == 0 && !(laser_silent_too && t > 4.0 && t < 13.7)) {
+    if (k % 2 == 0 && !(c.laser_silent_too && t > 4.0 && t < 13.7)) {
       LineScan lines = SeeWalls(kRoom, truth, Time::FromSeconds(t));
       lines.seq = k / 2;
       (void)estimator->AddLines(std::move(lines));
     }
   }
   estimator->Flush();
-  run.final_m = (estimator->filter().Estimate().map_from_robot.translation() -
-                 Eigen::Vector2d(5.0, 0.0))
-                    .norm();
+  run.final = estimator->filter().Estimate().map_from_robot;
+  run.final_m = (run.final.translation() - Eigen::Vector2d(5.0, 0.0)).norm();
   run.tracked = estimator->odometry_pauses_tracked();
   run.bridged = estimator->odometry_pauses_bridged();
   run.unknown_motion_updates = estimator->unknown_motion_updates();
@@ -250,16 +261,23 @@ SilenceRun DriveThroughAnOdometrySilence(bool unknown_motion, bool laser_silent_
 }
 
 TEST(SlamEstimatorTest, TheScansCarryThePoseWhileTheOdometryIsSilent) {
-  const SilenceRun carried = DriveThroughAnOdometrySilence(true);
-  EXPECT_LT(carried.worst_in_silence_m, 0.1);
-  EXPECT_LT(carried.final_m, 0.1);
-  EXPECT_EQ(carried.tracked, 1u);
-  EXPECT_EQ(carried.bridged, 0u) << "the pause's increment is not applied on top";
-  EXPECT_GE(carried.unknown_motion_updates, 45u);  // every scan of the 10 s
+  for (bool single_rate : {false, true}) {
+    SCOPED_TRACE(single_rate ? "single rate" : "multirate");
+    SilenceCase c;
+    c.single_rate = single_rate;
+    const SilenceRun carried = DriveThroughAnOdometrySilence(c);
+    EXPECT_LT(carried.worst_in_silence_m, 0.1);
+    EXPECT_LT(carried.final_m, 0.1);
+    EXPECT_EQ(carried.tracked, 1u);
+    EXPECT_EQ(carried.bridged, 0u) << "the pause's increment is not applied on top";
+    EXPECT_GE(carried.unknown_motion_updates, 45u);  // every scan of the 10 s
+  }
 
   // Off: the pose stands still in the silence (2.5 m behind at its end) and the pause's
   // increment makes the motion up when the odometry is back.
-  const SilenceRun held = DriveThroughAnOdometrySilence(false);
+  SilenceCase off;
+  off.unknown_motion = false;
+  const SilenceRun held = DriveThroughAnOdometrySilence(off);
   EXPECT_GT(held.worst_in_silence_m, 2.0);
   EXPECT_LT(held.final_m, 0.1);
   EXPECT_EQ(held.tracked, 0u);
@@ -268,11 +286,33 @@ TEST(SlamEstimatorTest, TheScansCarryThePoseWhileTheOdometryIsSilent) {
 
   // The laser silent too but for one scan at the end: the scans did not cover the pause
   // (a prior 10 s wide would not hold the pose); its increment makes the motion up.
-  const SilenceRun blind = DriveThroughAnOdometrySilence(true, /*laser_silent_too=*/true);
+  SilenceCase laser_too;
+  laser_too.laser_silent_too = true;
+  const SilenceRun blind = DriveThroughAnOdometrySilence(laser_too);
   EXPECT_LT(blind.final_m, 0.1);
   EXPECT_EQ(blind.tracked, 0u);
   EXPECT_EQ(blind.bridged, 1u);
   EXPECT_EQ(blind.unknown_motion_updates, 0u);
+}
+
+TEST(SlamEstimatorTest, WithoutASilenceTheUnknownMotionSettingsChangeNothing) {
+  // Odometry every 0.1 s, 0.05 s after the lines, which come every 0.2 s: a laser period
+  // spans several odometry intervals (single rate holds the first over it). The odometry
+  // has the last word (20.05 s): past it the motion would be unknown.
+  for (bool single_rate : {false, true}) {
+    SCOPED_TRACE(single_rate ? "single rate" : "multirate");
+    SilenceCase c;
+    c.silent = false;
+    c.odometry_offset_s = 0.05;
+    c.single_rate = single_rate;
+    const SilenceRun on = DriveThroughAnOdometrySilence(c);
+    c.unknown_motion = false;
+    const SilenceRun off = DriveThroughAnOdometrySilence(c);
+    EXPECT_EQ(on.unknown_motion_updates, 0u);
+    EXPECT_EQ(on.final.x, off.final.x);
+    EXPECT_EQ(on.final.y, off.final.y);
+    EXPECT_EQ(on.final.theta, off.final.theta);
+  }
 }
 
 TEST(SlamEstimatorTest, AResetOfTheOdometryFrameIsNotTakenAsMotion) {
