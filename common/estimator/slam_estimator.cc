@@ -137,12 +137,7 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
   const std::optional<VelocitySample> v = odometry_velocity_.Add(sample, &why);
   if (!v) {
     ++refused_odometry_;
-    // The first pose, or the first after a pause: where the next increment starts, which
-    // is stamped there (INCREMENTS), so nothing before it will come.
-    if (newer && *increments_) {
-      newest_odometry_stamp_ = odometry.stamp;
-      scheduler_->SetWatermark(odometry_stream_, odometry.stamp);
-    }
+    if (newer && *increments_) StartIncrementsAt(odometry.stamp);
     return why;
   }
   if (!odometry_velocity_.following().empty()) {
@@ -156,10 +151,7 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
       // see Update): its increment would count the motion twice. The next increment
       // starts here.
       ++odometry_pauses_tracked_;
-      if (newer) {
-        newest_odometry_stamp_ = odometry.stamp;
-        scheduler_->SetWatermark(odometry_stream_, odometry.stamp);
-      }
+      if (newer) StartIncrementsAt(odometry.stamp);
       return Status::Ok();
     }
     pause_bridged_until_ = odometry.stamp;
@@ -184,6 +176,11 @@ Status SlamEstimator::AddOdometry(const OdometrySample& odometry) {
     if (v->stamp < odometry.stamp) scheduler_->SetWatermark(odometry_stream_, odometry.stamp);
   }
   return added;
+}
+
+void SlamEstimator::StartIncrementsAt(Time stamp) {
+  newest_odometry_stamp_ = stamp;
+  scheduler_->SetWatermark(odometry_stream_, stamp);
 }
 
 Status SlamEstimator::AddOdometryInput(const VelocitySample& v, Time known_until,

@@ -118,6 +118,10 @@ class SlamEstimator : private MultirateFilter {
   void EnsureInitialized(Time stamp);
   void Emit(PoseKind kind);
   Status UseIncrements(bool increments);
+  // A pose no increment ends at (the first, one after a pause or jump, one whose pause
+  // the scans covered): the next increment starts there, stamped there (INCREMENTS), so
+  // nothing before it will come on the odometry stream.
+  void StartIncrementsAt(Time stamp);
   // Adds a velocity to the odometry stream (its hold), which tells the motion up to
   // `known_until`.
   Status AddOdometryInput(const VelocitySample& v, Time known_until, uint64_t seq);

@@ -277,22 +277,22 @@ TEST(SlamEstimatorTest, TheScansCarryThePoseWhileTheOdometryIsSilent) {
   // increment makes the motion up when the odometry is back.
   SilenceCase off;
   off.unknown_motion = false;
+  // The pause's increment made the motion up, the scans carried nothing.
+  auto expect_bridged = [](const SilenceRun& run) {
+    EXPECT_LT(run.final_m, 0.1);
+    EXPECT_EQ(run.tracked, 0u);
+    EXPECT_EQ(run.bridged, 1u);
+    EXPECT_EQ(run.unknown_motion_updates, 0u);
+  };
   const SilenceRun held = DriveThroughAnOdometrySilence(off);
   EXPECT_GT(held.worst_in_silence_m, 2.0);
-  EXPECT_LT(held.final_m, 0.1);
-  EXPECT_EQ(held.tracked, 0u);
-  EXPECT_EQ(held.bridged, 1u);
-  EXPECT_EQ(held.unknown_motion_updates, 0u);
+  expect_bridged(held);
 
   // The laser silent too but for one scan at the end: the scans did not cover the pause
   // (a prior 10 s wide would not hold the pose); its increment makes the motion up.
   SilenceCase laser_too;
   laser_too.laser_silent_too = true;
-  const SilenceRun blind = DriveThroughAnOdometrySilence(laser_too);
-  EXPECT_LT(blind.final_m, 0.1);
-  EXPECT_EQ(blind.tracked, 0u);
-  EXPECT_EQ(blind.bridged, 1u);
-  EXPECT_EQ(blind.unknown_motion_updates, 0u);
+  expect_bridged(DriveThroughAnOdometrySilence(laser_too));
 }
 
 TEST(SlamEstimatorTest, WithoutASilenceTheUnknownMotionSettingsChangeNothing) {
