@@ -18,6 +18,8 @@ mrslam_add_library(carmen SOURCES carmen_reader.h carmen_reader.cc
 # --- end engineer lines ---
 
 # --- lead: a whole log's sensor inputs, from CARMEN or a recording ---
+mrslam_add_library(odometry_clock SOURCES odometry_clock.h odometry_clock.cc
+  DEPS mrslam::sensor mrslam::geometry mrslam::time)
 mrslam_add_library(sensor_log SOURCES sensor_log.h sensor_log.cc
-  DEPS mrslam::sensor mrslam::status mrslam::carmen PRIVATE_DEPS mrslam::recording)
+  DEPS mrslam::sensor mrslam::status mrslam::carmen PRIVATE_DEPS mrslam::recording mrslam::odometry_clock)
 # --- end lead ---

@@ -1,8 +1,12 @@
 #include "common/io/sensor_log.h"
 
 #include <algorithm>
+#include <iomanip>
+#include <optional>
+#include <sstream>
 #include <variant>
 
+#include "common/io/odometry_clock.h"
 #include "common/io/recording.h"
 
 namespace mrslam {
@@ -61,6 +65,39 @@ std::vector<OdometrySample> LaserLineOdometry(const CarmenLog& carmen) {
   return odometry;
 }
 
+std::string Seconds(Duration d) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << d.seconds();
+  return os.str();
+}
+
+// Moves the ODOM stamps onto the laser clock when the two streams disagree on when the
+// robot moved (odometry_clock.h says why it matters).
+// Returns by how much the stamps were moved (zero: not at all).
+Duration AlignOdometryClock(const CarmenLog& carmen, std::vector<OdometrySample>* odometry,
+                            std::ostream* summary) {
+  std::vector<Time> scan_stamps;
+  scan_stamps.reserve(carmen.scans.size());
+  for (const LaserScan& scan : carmen.scans) scan_stamps.push_back(scan.stamp);
+  const std::optional<OdometryClockOffset> estimate =
+      EstimateOdometryClockOffset(*odometry, scan_stamps, carmen.scan_odometry);
+  if (!estimate || !IsClockShift(*estimate)) return Duration::Zero();
+  for (OdometrySample& sample : *odometry) sample.stamp = sample.stamp - estimate->offset;
+  if (summary == nullptr) return -estimate->offset;
+
+  const bool ahead = estimate->offset > Duration::Zero();
+  std::ostringstream line;  // not the caller's stream: its number format stays as it was
+  line << std::setprecision(3) << "  odometry clock: the ODOM stamps run "
+       << Seconds(ahead ? estimate->offset : -estimate->offset) << " s "
+       << (ahead ? "ahead of" : "behind") << " the laser's (another host's clock?): "
+       << "their motion matches the laser lines' poses there (mean mismatch "
+       << estimate->mismatch_at_offset_m << " m over " << estimate->windows << " windows, "
+       << estimate->mismatch_at_zero_m << " m as stamped); "
+       << "moved onto the laser clock\n";
+  *summary << line.str();
+  return -estimate->offset;
+}
+
 Status LoadCarmen(const std::string& path, const SensorLogOptions& options, SensorLog* log,
                   std::ostream* summary) {
   CarmenLog carmen;
@@ -90,6 +127,12 @@ Status LoadCarmen(const std::string& path, const SensorLogOptions& options, Sens
     log->odometry_source = "the " + std::to_string(log->odometry.size()) + " ODOM lines";
   }
   if (summary != nullptr) *summary << "  odometry: " << log->odometry_source << "\n";
+  if (!laser_lines && options.align_odometry_clock) {
+    const Duration moved = AlignOdometryClock(carmen, &log->odometry, summary);
+    if (moved != Duration::Zero()) {
+      log->odometry_source += ", stamps moved " + Seconds(moved) + " s onto the laser clock";
+    }
+  }
   log->scans = std::move(carmen.scans);
   log->scan_odometry = std::move(carmen.scan_odometry);
   return Status::Ok();

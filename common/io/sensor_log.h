@@ -32,6 +32,10 @@ enum class CarmenOdometry : uint8_t {
 struct SensorLogOptions {
   CarmenReadOptions carmen;
   CarmenOdometry carmen_odometry = CarmenOdometry::kAuto;
+  // When the ODOM lines are the odometry, find by how much their stamps are shifted
+  // against the laser lines' (EstimateOdometryClockOffset) and undo a shift of 20 ms or
+  // more, reporting it in the summary.
+  bool align_odometry_clock = true;
 };
 
 struct SensorLog {

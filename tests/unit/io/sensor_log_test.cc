@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -77,6 +78,65 @@ TEST(SensorLogTest, BunchedOdomStampsGiveWayToTheLaserLinesPoses) {
   ASSERT_TRUE(LoadSensorLog(path, odom_lines, &log).ok());
   EXPECT_EQ(log.odometry.size(), 20u);
   EXPECT_TRUE(BunchedStamps(log.odometry));
+}
+
+// A log whose ODOM lines were stamped `shift_s` late by another host's clock: the robot
+// drives along x at a speed that changes (x = t + 0.5 sin t), ODOM at 20 Hz, FLASER
+// at 5 Hz with the pose at the scan's own stamp, over 40 s.
+std::string WriteShiftedCarmen(const std::string& name, double shift_s) {
+  const std::string path = TempPath(name);
+  std::ofstream out(path);
+  out.precision(12);
+  std::vector<std::pair<double, std::string>> lines;
+  auto x_at = [](double t) { return t + 0.5 * std::sin(t); };
+  for (int k = 0; k < 800; ++k) {
+    const double t = 0.05 * k;
+    std::ostringstream l;
+    l.precision(12);
+    const double stamp = 100.0 + t + shift_s;
+    l << "ODOM " << x_at(t) << " 0 0 0 0 0 " << stamp << " host " << stamp;
+    lines.push_back({stamp, l.str()});
+  }
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.01 + 0.2 * k;
+    std::ostringstream l;
+    l.precision(12);
+    const double stamp = 100.0 + t;
+    l << "FLASER 3 1.0 2.0 3.0 " << x_at(t) << " 0 0 " << x_at(t) << " 0 0 " << stamp << " host "
+      << stamp;
+    lines.push_back({stamp, l.str()});
+  }
+  std::sort(lines.begin(), lines.end());
+  for (const auto& l : lines) out << l.second << "\n";
+  return path;
+}
+
+TEST(SensorLogTest, OdomLinesStampedByAnotherClockAreMovedOntoTheLasers) {
+  const std::string path = WriteShiftedCarmen("shifted.clf", 0.8);
+  SensorLog log;
+  std::ostringstream summary;
+  ASSERT_TRUE(LoadSensorLog(path, &log, &summary).ok());
+  ASSERT_EQ(log.odometry.size(), 800u);
+  // The first ODOM line, stamped 100.8 s, was taken at 100.0 s by the laser's clock.
+  EXPECT_NEAR(log.odometry.front().stamp.seconds(), 100.0, 0.006);
+  EXPECT_NE(summary.str().find("odometry clock: the ODOM stamps run 0.80"), std::string::npos)
+      << summary.str();
+  EXPECT_NE(summary.str().find("ahead of the laser's"), std::string::npos) << summary.str();
+
+  SensorLogOptions as_stamped;
+  as_stamped.align_odometry_clock = false;
+  std::ostringstream quiet;
+  ASSERT_TRUE(LoadSensorLog(path, as_stamped, &log, &quiet).ok());
+  EXPECT_NEAR(log.odometry.front().stamp.seconds(), 100.8, 1e-6);
+  EXPECT_EQ(quiet.str().find("odometry clock"), std::string::npos) << quiet.str();
+}
+
+TEST(SensorLogTest, OdomLinesOnTheLasersClockKeepTheirStamps) {
+  SensorLog log;
+  std::ostringstream summary;
+  ASSERT_TRUE(LoadSensorLog(WriteShiftedCarmen("unshifted.clf", 0.0), &log, &summary).ok());
+  EXPECT_NEAR(log.odometry.front().stamp.seconds(), 100.0, 1e-6);
+  EXPECT_EQ(summary.str().find("odometry clock"), std::string::npos) << summary.str();
 }
 
 TEST(SensorLogTest, ALogWithoutOdomLinesHasTheLaserLinesPoses) {
