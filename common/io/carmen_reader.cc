@@ -397,13 +397,16 @@ bool CarmenReader::ParseLine(std::string_view text, bool last_unterminated) {
   previous = *stamp;
   ++(laser ? stats_.laser_lines : stats_.odometry_lines);
 
-  if (last_given_ && *stamp < *last_given_) {
+  // Late only against its own stream: a stream stamped by a clock that runs behind the
+  // other's by more than the window still comes out whole, in its own order.
+  const std::optional<Time>& last_given = laser ? last_given_laser_ : last_given_odometry_;
+  if (last_given && *stamp < *last_given) {
     ++stats_.dropped_late;
-    Report(LogProblemKind::kLateSampleDropped, std::string(laser ? "laser" : "odometry") +
-                                                   " stamp " +
-                                                   FormatSeconds(*stamp - *last_given_) +
-                                                   " s before a record already given out (window " +
-                                                   FormatSeconds(options_.reorder_window) + " s)");
+    const std::string stream = laser ? "laser" : "odometry";
+    Report(LogProblemKind::kLateSampleDropped,
+           stream + " stamp " + FormatSeconds(*stamp - *last_given) + " s before the last " +
+               stream + " record given out (window " + FormatSeconds(options_.reorder_window) +
+               " s)");
     return false;
   }
   if (backwards) {
@@ -456,10 +459,11 @@ bool CarmenReader::Next(CarmenRecord* record) {
   if (pending_.empty()) return false;
   *record = std::move(pending_.front());
   pending_.pop_front();
-  last_given_ = stamp_of(*record);
   if (record->type == CarmenRecord::Type::kLaser) {
+    last_given_laser_ = stamp_of(*record);
     record->scan.seq = next_scan_seq_++;
   } else {
+    last_given_odometry_ = stamp_of(*record);
     record->odometry.seq = next_odometry_seq_++;
   }
   return true;

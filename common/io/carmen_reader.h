@@ -7,6 +7,9 @@
 // by ParseTimeSeconds, and every bad line is reported as "line N: problem", never fatal
 // and never silent. Records come out in time order: the reader sorts within a bounded
 // window of data time and reports what it reordered and what came too late to place.
+// Lateness is per stream (laser, odometry): a stream stamped by a clock that runs behind
+// the other's by more than the window comes out whole and in its own order, after
+// records of the other stream that are newer (LoadSensorLog then aligns the clocks).
 
 #include <array>
 #include <cstdint>
@@ -49,8 +52,9 @@ struct LogProblem {
 
 struct CarmenReadOptions {
   // Records are sorted within this much data time: a record older than the newest one
-  // read by more than the window, and older than what was already given out, is dropped
-  // (and reported). intel.clf needs 0.9 s (its laser stamps step back by up to 0.9 s).
+  // read by more than the window, and older than a record of its own stream already
+  // given out, is dropped (and reported). intel.clf needs 0.9 s (its laser stamps step back by up
+  // to 0.9 s).
   Duration reorder_window = Duration::Milliseconds(2000);
   // FLASER lines carry no beam geometry. As the source bags of the datasets store it
   // (../shared/datasets/README.md), beam i of n is at -pi/2 + i * pi / (n - 1).
@@ -115,7 +119,8 @@ class CarmenReader {
  public:
   CarmenReader(std::istream* in, CarmenReadOptions options);
 
-  // Fills the next record in time order (ties in file order); false at the end of the
+  // Fills the next record in time order (ties in file order; across the two streams only
+  // within the window, see the top of the file); false at the end of the
   // stream once every buffered record was given out. Scans and odometry samples get
   // consecutive `seq` numbers per stream, in the order given out.
   bool Next(CarmenRecord* record);
@@ -154,7 +159,8 @@ class CarmenReader {
   std::deque<CarmenRecord> pending_;
   CarmenRecord parsed_;  // scratch record for parsing
   std::optional<Time> newest_read_;
-  std::optional<Time> last_given_;
+  std::optional<Time> last_given_laser_;
+  std::optional<Time> last_given_odometry_;
   std::optional<Time> previous_odometry_stamp_;
   std::optional<Time> previous_laser_stamp_;
   uint64_t next_scan_seq_ = 0;

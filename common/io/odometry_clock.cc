@@ -79,11 +79,11 @@ std::optional<OdometryClockOffset> EstimateOdometryClockOffset(
       scan_stamps.size() < kMinSamples + static_cast<size_t>(window)) {
     return std::nullopt;
   }
-  // The mismatch grows about linearly with the distance from the true shift (by the
-  // change of speed over a window times it), so a coarse search finds its valley and a
-  // fine one its bottom. A shift counts only if it keeps at least half the windows that
-  // the best-covered shift keeps: one that slides most scans off the path's ends would
-  // otherwise win on the few left.
+  // The mismatch grows with the distance from the true shift (by the change of speed
+  // over a window times it) until the shift passes a window's length, so a coarse search
+  // finds its valley and finer ones, around the best so far, its bottom. A shift counts only if it
+  // keeps at least half the windows that the best-covered shift keeps: one that slides most scans
+  // off the path's ends would otherwise win on the few left.
   std::vector<std::pair<Duration, MeanMismatch>> tried;
   auto try_shifts = [&](Duration from, Duration to, Duration step) {
     for (Duration shift = from; shift <= to; shift += step) {
@@ -104,14 +104,20 @@ std::optional<OdometryClockOffset> EstimateOdometryClockOffset(
     }
     return best != nullptr ? std::optional(*best) : std::nullopt;
   };
+  // Levels ten times finer each, from about a tenth of the search down to `step`.
   const Duration fine = std::max(options.step, Duration::Milliseconds(1));
-  const Duration coarse = std::max(fine, options.coarse_step);
-  const int64_t coarse_steps = options.search.ns() / coarse.ns();
-  try_shifts(coarse * -coarse_steps, coarse * coarse_steps, coarse);
-  const auto valley = best_of_tried();
-  if (!valley || valley->second.windows < kMinSamples) return std::nullopt;
-  try_shifts(valley->first - coarse, valley->first + coarse, fine);
-  const auto bottom = best_of_tried();
+  Duration level = fine;
+  while (level * 10 * 10 <= options.search) level = level * 10;
+  const int64_t coarse_steps = options.search.ns() / level.ns();
+  try_shifts(level * -coarse_steps, level * coarse_steps, level);
+  std::optional<std::pair<Duration, MeanMismatch>> bottom = best_of_tried();
+  if (!bottom || bottom->second.windows < kMinSamples) return std::nullopt;
+  while (level > fine) {
+    const Duration around = bottom->first;
+    try_shifts(around - level, around + level, level / 10 < fine ? fine : level / 10);
+    level = level / 10 < fine ? fine : level / 10;
+    bottom = best_of_tried();
+  }
   const MeanMismatch at_zero =
       MismatchAt(Duration::Zero(), path, scan_stamps, scan_odometry, window);
   OdometryClockOffset best;

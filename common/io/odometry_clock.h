@@ -32,9 +32,11 @@ struct OdometryClockOffset {
 };
 
 struct OdometryClockOptions {
-  Duration search = Duration::Milliseconds(3000);     // offsets tried: -search .. +search
-  Duration coarse_step = Duration::Milliseconds(50);  // the first search's step
-  Duration step = Duration::Milliseconds(5);          // the refinement's, around its best
+  // Offsets tried: -search .. +search, first at steps of about a tenth of it, then ten
+  // times finer around the best until `step`. Hosts without time sync disagree by
+  // seconds; a stream further off than this is not found.
+  Duration search = Duration::Seconds(30.0);
+  Duration step = Duration::Milliseconds(5);
   // The motion compared is over this many scans, so that speeds change within it (the
   // motion over a window does not depend on the shift while the speed is constant).
   int window_scans = 10;

@@ -33,11 +33,12 @@ int CarmenLines(const uint8_t* data, size_t size) {
   options.max_stored_problems = 64;
   CarmenReader reader(&in, options);
   CarmenRecord record;
-  std::optional<Time> previous;
+  std::optional<Time> previous_laser, previous_odometry;
   while (reader.Next(&record)) {
-    const Time stamp =
-        record.type == CarmenRecord::Type::kLaser ? record.scan.stamp : record.odometry.stamp;
-    Require(!previous || stamp >= *previous, "records come out in time order");
+    const bool laser = record.type == CarmenRecord::Type::kLaser;
+    const Time stamp = laser ? record.scan.stamp : record.odometry.stamp;
+    std::optional<Time>& previous = laser ? previous_laser : previous_odometry;
+    Require(!previous || stamp >= *previous, "each stream's records come out in time order");
     previous = stamp;
     if (record.type == CarmenRecord::Type::kLaser) {
       Require(!record.scan.ranges.empty(), "a laser record has readings");

@@ -1,13 +1,15 @@
 #include "common/io/carmen_reader.h"
-#include "tests/support/datasets.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/datasets.h"
 
 namespace mrslam {
 namespace {
@@ -220,6 +222,38 @@ TEST_F(CarmenReaderTest, DropsAndReportsRecordsLaterThanTheWindow) {
   const auto problems = ProblemsOfKind(LogProblemKind::kLateSampleDropped);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems[0].line, 4u);
+}
+
+TEST_F(CarmenReaderTest, AStreamWhoseClockRunsBehindByMoreThanTheWindowLosesNothing) {
+  // ODOM stamped by a clock 3 s behind the laser's, lines written as they arrived.
+  CarmenReadOptions options;
+  options.reorder_window = Duration::Milliseconds(500);
+  std::string text;
+  for (int k = 0; k < 20; ++k) {
+    const std::string t = std::to_string(10.0 + 0.2 * k);
+    const std::string behind = std::to_string(7.0 + 0.2 * k);
+    text += Flaser(3, t) + Odom(behind);
+  }
+  text += Odom("7.5");  // late within the ODOM stream itself: dropped, as always
+  Read(text, options);
+  EXPECT_EQ(reader_->stats().dropped_late, 1u);
+  std::optional<Time> previous_laser, previous_odometry;
+  size_t scans = 0, odometry = 0;
+  for (const CarmenRecord& r : records_) {
+    const bool laser = r.type == CarmenRecord::Type::kLaser;
+    std::optional<Time>& previous = laser ? previous_laser : previous_odometry;
+    if (previous) {
+      EXPECT_LE(*previous, StampOf(r));
+    }
+    previous = StampOf(r);
+    ++(laser ? scans : odometry);
+  }
+  EXPECT_EQ(scans, 20u);
+  EXPECT_EQ(odometry, 20u);
+  const auto problems = ProblemsOfKind(LogProblemKind::kLateSampleDropped);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].detail.find("before the last odometry record"), std::string::npos)
+      << problems[0].detail;
 }
 
 TEST_F(CarmenReaderTest, TakesFlaserMountingFromTheHeaderComment) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -81,21 +82,28 @@ TEST(SensorLogTest, BunchedOdomStampsGiveWayToTheLaserLinesPoses) {
 }
 
 // A log whose ODOM lines were stamped `shift_s` late by another host's clock: the robot
-// drives along x at a speed that changes (x = t + 0.5 sin t), ODOM at 20 Hz, FLASER
-// at 5 Hz with the pose at the scan's own stamp, over 40 s.
+// drives along x at a speed that changes every second to a new pseudo-random value
+// (not periodic: a periodic motion would match at a period's shift too), ODOM at 20 Hz,
+// FLASER at 5 Hz with the pose at the scan's own stamp, over 40 s.
 std::string WriteShiftedCarmen(const std::string& name, double shift_s) {
   const std::string path = TempPath(name);
   std::ofstream out(path);
-  out.precision(12);
   std::vector<std::pair<double, std::string>> lines;
-  auto x_at = [](double t) { return t + 0.5 * std::sin(t); };
+  std::mt19937 random(7);
+  std::vector<double> x_every_ms(40001, 0.0);
+  double speed = 0.5;
+  for (size_t k = 1; k < x_every_ms.size(); ++k) {
+    if (k % 1000 == 0) speed = 0.2 + 0.8 * static_cast<double>(random()) / random.max();
+    x_every_ms[k] = x_every_ms[k - 1] + speed * 0.001;
+  }
+  auto x_at = [&](double t) { return x_every_ms[static_cast<size_t>(std::lround(t * 1000))]; };
   for (int k = 0; k < 800; ++k) {
     const double t = 0.05 * k;
     std::ostringstream l;
     l.precision(12);
     const double stamp = 100.0 + t + shift_s;
     l << "ODOM " << x_at(t) << " 0 0 0 0 0 " << stamp << " host " << stamp;
-    lines.push_back({stamp, l.str()});
+    lines.push_back({100.0 + t, l.str()});  // written as it arrived
   }
   for (int k = 0; k < 200; ++k) {
     const double t = 0.01 + 0.2 * k;
@@ -112,14 +120,15 @@ std::string WriteShiftedCarmen(const std::string& name, double shift_s) {
 }
 
 TEST(SensorLogTest, OdomLinesStampedByAnotherClockAreMovedOntoTheLasers) {
-  const std::string path = WriteShiftedCarmen("shifted.clf", 0.8);
+  // 2.5 s: past the reader's reorder window too, so the ODOM stream comes out late.
+  const std::string path = WriteShiftedCarmen("shifted.clf", 2.5);
   SensorLog log;
   std::ostringstream summary;
   ASSERT_TRUE(LoadSensorLog(path, &log, &summary).ok());
   ASSERT_EQ(log.odometry.size(), 800u);
-  // The first ODOM line, stamped 100.8 s, was taken at 100.0 s by the laser's clock.
+  // The first ODOM line, stamped 102.5 s, was taken at 100.0 s by the laser's clock.
   EXPECT_NEAR(log.odometry.front().stamp.seconds(), 100.0, 0.006);
-  EXPECT_NE(summary.str().find("odometry clock: the ODOM stamps run 0.80"), std::string::npos)
+  EXPECT_NE(summary.str().find("odometry clock: the ODOM stamps run 2.50"), std::string::npos)
       << summary.str();
   EXPECT_NE(summary.str().find("ahead of the laser's"), std::string::npos) << summary.str();
 
@@ -127,7 +136,7 @@ TEST(SensorLogTest, OdomLinesStampedByAnotherClockAreMovedOntoTheLasers) {
   as_stamped.align_odometry_clock = false;
   std::ostringstream quiet;
   ASSERT_TRUE(LoadSensorLog(path, as_stamped, &log, &quiet).ok());
-  EXPECT_NEAR(log.odometry.front().stamp.seconds(), 100.8, 1e-6);
+  EXPECT_NEAR(log.odometry.front().stamp.seconds(), 102.5, 1e-6);
   EXPECT_EQ(quiet.str().find("odometry clock"), std::string::npos) << quiet.str();
 }
 
