@@ -20,6 +20,7 @@ mrslam_add_library(carmen SOURCES carmen_reader.h carmen_reader.cc
 # --- lead: a whole log's sensor inputs, from CARMEN or a recording ---
 mrslam_add_library(odometry_clock SOURCES odometry_clock.h odometry_clock.cc
   DEPS mrslam::sensor mrslam::geometry mrslam::time)
+mrslam_add_library(laser_mount SOURCES laser_mount.h laser_mount.cc DEPS mrslam::geometry)
 mrslam_add_library(sensor_log SOURCES sensor_log.h sensor_log.cc
-  DEPS mrslam::sensor mrslam::status mrslam::carmen PRIVATE_DEPS mrslam::recording mrslam::odometry_clock)
+  DEPS mrslam::sensor mrslam::status mrslam::carmen PRIVATE_DEPS mrslam::recording mrslam::odometry_clock mrslam::laser_mount)
 # --- end lead ---

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <variant>
 
+#include "common/io/laser_mount.h"
 #include "common/io/odometry_clock.h"
 #include "common/io/recording.h"
 
@@ -98,6 +99,28 @@ Duration AlignOdometryClock(const CarmenLog& carmen, std::vector<OdometrySample>
   return -estimate->offset;
 }
 
+// Gives every scan one fixed mount when the laser lines' mounts wander (laser_mount.h
+// says why it matters).
+void SteadyLaserMount(std::vector<LaserScan>* scans, const std::vector<Pose2D>& scan_odometry,
+                      std::ostream* summary) {
+  std::vector<Pose2D> mounts;
+  mounts.reserve(scans->size());
+  for (const LaserScan& scan : *scans) mounts.push_back(scan.robot_from_laser);
+  const LaserMountCheck check = CheckLaserMount(mounts, scan_odometry);
+  if (!check.fixed) return;
+  for (LaserScan& scan : *scans) scan.robot_from_laser = *check.fixed;
+  if (summary == nullptr) return;
+  std::ostringstream line;  // not the caller's stream: its number format stays as it was
+  line << std::setprecision(3) << "  laser mount: robot_pose^-1 * laser_pose wanders over the "
+       << scans->size() << " laser lines (95 % within " << check.spread_m << " m and "
+       << RadToDeg(check.spread_rad) << " deg of the median x " << check.median.x << " y "
+       << check.median.y << " theta " << check.median.theta
+       << "): not a mount (laser_pose written from another estimate?); every scan takes x "
+       << check.fixed->x << " y " << check.fixed->y << " theta " << check.fixed->theta << ", "
+       << check.how << "\n";
+  *summary << line.str();
+}
+
 Status LoadCarmen(const std::string& path, const SensorLogOptions& options, SensorLog* log,
                   std::ostream* summary) {
   CarmenLog carmen;
@@ -133,6 +156,7 @@ Status LoadCarmen(const std::string& path, const SensorLogOptions& options, Sens
       log->odometry_source += ", stamps moved " + Seconds(moved) + " s onto the laser clock";
     }
   }
+  if (options.steady_laser_mount) SteadyLaserMount(&carmen.scans, carmen.scan_odometry, summary);
   log->scans = std::move(carmen.scans);
   log->scan_odometry = std::move(carmen.scan_odometry);
   return Status::Ok();

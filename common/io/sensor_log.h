@@ -36,6 +36,9 @@ struct SensorLogOptions {
   // against the laser lines' (EstimateOdometryClockOffset) and undo a shift of 20 ms or
   // more, reporting it in the summary.
   bool align_odometry_clock = true;
+  // When the mounts that the laser lines imply (ROBOTLASER1: robot_pose^-1 * laser_pose)
+  // wander, give every scan one fixed mount (CheckLaserMount), reporting it.
+  bool steady_laser_mount = true;
 };
 
 struct SensorLog {

@@ -15,4 +15,5 @@ mrslam_add_test(carmen_reader_test SOURCES carmen_reader_test.cc DEPS mrslam::ca
 # --- lead: the one way in for logs ---
 mrslam_add_test(sensor_log_test SOURCES sensor_log_test.cc DEPS mrslam::sensor_log mrslam::recording)
 mrslam_add_test(odometry_clock_test SOURCES odometry_clock_test.cc DEPS mrslam::odometry_clock)
+mrslam_add_test(laser_mount_test SOURCES laser_mount_test.cc DEPS mrslam::laser_mount)
 # --- end lead ---

@@ -148,6 +148,48 @@ TEST(SensorLogTest, OdomLinesOnTheLasersClockKeepTheirStamps) {
   EXPECT_EQ(summary.str().find("odometry clock"), std::string::npos) << summary.str();
 }
 
+// ROBOTLASER1 lines over a path with turns whose laser_pose was written in a frame that
+// drifts from the odometry's (a corrected estimate beside the raw odometry), the laser
+// 0.3 m ahead of the robot's centre.
+std::string WriteDriftingRobotLaser(const std::string& name) {
+  const std::string path = TempPath(name);
+  std::ofstream out(path);
+  out.precision(12);
+  const Pose2D mount(0.3, 0.0, 0.0);
+  Pose2D robot;
+  for (int k = 0; k < 400; ++k) {
+    const Pose2D frame(0.002 * k, 0.001 * k, 0.0005 * k);
+    const Pose2D laser = frame * robot * mount;
+    const double stamp = 50.0 + 0.2 * k;
+    out << "ROBOTLASER1 0 -1.5707963 3.1415926 1.5707963 30.0 0.01 0 3 1.0 2.0 3.0 0 " << laser.x
+        << " " << laser.y << " " << laser.theta << " " << robot.x << " " << robot.y << " "
+        << robot.theta << " 0 0 0.5 0.5 0 " << stamp << " host " << stamp << "\n";
+    robot = robot * Pose2D(0.08, 0.0, 0.12 * std::sin(0.05 * k));
+  }
+  return path;
+}
+
+TEST(SensorLogTest, ALaserMountThatWandersIsReplacedByOneFixedMount) {
+  const std::string path = WriteDriftingRobotLaser("drifting.clf");
+  SensorLog log;
+  std::ostringstream summary;
+  ASSERT_TRUE(LoadSensorLog(path, &log, &summary).ok());
+  ASSERT_EQ(log.scans.size(), 400u);
+  for (const LaserScan& scan : log.scans) {
+    EXPECT_NEAR(scan.robot_from_laser.x, 0.3, 0.01);
+    EXPECT_NEAR(scan.robot_from_laser.y, 0.0, 0.01);
+    EXPECT_NEAR(scan.robot_from_laser.theta, 0.0, 0.01);
+  }
+  EXPECT_NE(summary.str().find("laser mount: robot_pose^-1 * laser_pose wanders"),
+            std::string::npos)
+      << summary.str();
+
+  SensorLogOptions as_written;
+  as_written.steady_laser_mount = false;
+  ASSERT_TRUE(LoadSensorLog(path, as_written, &log).ok());
+  EXPECT_GT(std::abs(log.scans.back().robot_from_laser.x - 0.3), 0.1);
+}
+
 TEST(SensorLogTest, ALogWithoutOdomLinesHasTheLaserLinesPoses) {
   SensorLog log;
   std::ostringstream summary;
