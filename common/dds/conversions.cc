@@ -150,6 +150,7 @@ Status FromIdl(const mrslam_LaserScan& in, LaserScan* out) {
   out->range_max = in.range_max;
   out->robot_from_laser = Pose2D(in.laser_x, in.laser_y, in.laser_theta);
   out->ranges.assign(in.ranges._buffer, in.ranges._buffer + in.ranges._length);
+  PutBeamsInBearingOrder(out);
   return Status::Ok();
 }
 

@@ -346,6 +346,7 @@ bool CarmenReader::ParseRobotLaser(CarmenRecord* record) {
   const Pose2D odom_from_laser(pose[0], pose[1], pose[2]);
   const Pose2D odom_from_robot(pose[3], pose[4], pose[5]);
   scan.robot_from_laser = odom_from_robot.inverse() * odom_from_laser;
+  PutBeamsInBearingOrder(&scan);
   record->scan_odometry = odom_from_robot;
   return true;
 }

@@ -185,6 +185,7 @@ Status SampleFromRecord(const io::Record& record, RecordedSample* sample) {
       s.range_max = p.range_max();
       s.ranges.assign(p.ranges().begin(), p.ranges().end());
       s.robot_from_laser = FromProto(p.robot_from_laser());
+      PutBeamsInBearingOrder(&s);
       result.payload = std::move(s);
       break;
     }

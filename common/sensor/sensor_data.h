@@ -6,6 +6,7 @@
 // sampled it.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -49,6 +50,19 @@ struct LaserScan {
   std::vector<float> ranges;     // m
   Pose2D robot_from_laser;       // mounting of the laser on the robot
 };
+
+// Puts a scan whose beams run clockwise (angle_increment < 0: a laser mounted upside
+// down, a driver that counts the other way) into counter-clockwise order, the same beams
+// at the same bearings. The algorithms assume increasing bearings (the negative
+// information's view, the scan matcher's beam lookup): intel.clf as ROBOTLASER1 lines
+// with its beams reversed gave 0.100 m against 0.051 m. Every way a scan comes in (the
+// CARMEN reader, recordings, DDS) calls this.
+inline void PutBeamsInBearingOrder(LaserScan* scan) {
+  if (scan->angle_increment >= 0.0 || scan->ranges.empty()) return;
+  scan->angle_min += static_cast<double>(scan->ranges.size() - 1) * scan->angle_increment;
+  scan->angle_increment = -scan->angle_increment;
+  std::reverse(scan->ranges.begin(), scan->ranges.end());
+}
 
 // A line segment extracted from a scan, in the laser frame.
 struct LineFeature {

@@ -66,6 +66,23 @@ TEST(ConversionsTest, LaserScanRoundTripAndValidation) {
   EXPECT_THAT(FromIdl(msg, &out).message(), HasSubstr("0 beams"));
 }
 
+TEST(ConversionsTest, AClockwiseScanArrivesInBearingOrder) {
+  // Another DDS application's driver counting the beams clockwise: the same beams at the
+  // same bearings, put counter-clockwise for the algorithms.
+  LaserScan in;
+  in.angle_min = 1.0;
+  in.angle_increment = -0.5;
+  in.range_max = 30.0;
+  in.ranges = {1.0f, 2.0f, 3.0f};
+  mrslam_LaserScan msg;
+  ToIdl(in, "chair1", &msg);
+  LaserScan out;
+  ASSERT_TRUE(FromIdl(msg, &out).ok());
+  EXPECT_DOUBLE_EQ(out.angle_min, 0.0);
+  EXPECT_DOUBLE_EQ(out.angle_increment, 0.5);
+  EXPECT_EQ(out.ranges, (std::vector<float>{3.0f, 2.0f, 1.0f}));
+}
+
 TEST(ConversionsTest, LineScanRoundTripAndNanLineRejected) {
   LineScan in;
   in.stamp = Time::FromNanoseconds(99);

@@ -96,6 +96,19 @@ TEST_F(CarmenReaderTest, ParsesRobotLaserGeometryAndMounting) {
   EXPECT_NEAR(records_[0].scan_odometry.x, 2.0, kTolerance);
 }
 
+TEST_F(CarmenReaderTest, PutsAClockwiseRobotLaserIntoBearingOrder) {
+  // Beams from +1 rad down in steps of -1 rad (a laser mounted upside down): the same
+  // readings at the same bearings, counter-clockwise.
+  Read(
+      "ROBOTLASER1 0 1.0 2.0 -1.0 30.0 0.01 0 3 1.0 2.0 3.0 0 0 0 0 0 0 0 0 0 0 0 0 7.5 host "
+      "7.5\n");
+  ASSERT_EQ(records_.size(), 1u) << reader_->problems().total();
+  const LaserScan& scan = records_[0].scan;
+  EXPECT_NEAR(scan.angle_min, -1.0, kTolerance);
+  EXPECT_NEAR(scan.angle_increment, 1.0, kTolerance);
+  EXPECT_EQ(scan.ranges, (std::vector<float>{3.0f, 2.0f, 1.0f}));
+}
+
 TEST_F(CarmenReaderTest, ReportsWrongFieldCountAndKeepsTheOtherLines) {
   std::string bad = Flaser(10, "2.0");
   bad.replace(bad.find(" 1.5"), 4, "");  // one reading missing
