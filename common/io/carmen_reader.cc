@@ -269,6 +269,7 @@ bool CarmenReader::ParseFlaser(CarmenRecord* record) {
   scan.range_min = options_.range_min;
   scan.range_max = options_.flaser_range_max;
   scan.robot_from_laser = stats_.flaser_robot_from_laser;
+  PutBeamsInBearingOrder(&scan);  // a negative flaser_field_of_view
   record->scan_odometry = Pose2D(pose[3], pose[4], pose[5]);
   return true;
 }
@@ -420,8 +421,8 @@ bool CarmenReader::ParseLine(std::string_view text, bool last_unterminated) {
 }
 
 void CarmenReader::Schedule(CarmenRecord&& record) {
-  const Time stamp =
-      record.type == CarmenRecord::Type::kLaser ? record.scan.stamp : record.odometry.stamp;
+  const bool record_is_laser = record.type == CarmenRecord::Type::kLaser;
+  const Time stamp = record_is_laser ? record.scan.stamp : record.odometry.stamp;
   auto stamp_of = [](const CarmenRecord& r) {
     return r.type == CarmenRecord::Type::kLaser ? r.scan.stamp : r.odometry.stamp;
   };
@@ -431,6 +432,9 @@ void CarmenReader::Schedule(CarmenRecord&& record) {
   if (it != pending_.end()) ++stats_.reordered;
   pending_.insert(it, std::move(record));
   if (!newest_read_ || stamp > *newest_read_) newest_read_ = stamp;
+  std::optional<Time>& newest_of_stream =
+      record_is_laser ? newest_laser_read_ : newest_odometry_read_;
+  if (!newest_of_stream || stamp > *newest_of_stream) newest_of_stream = stamp;
 }
 
 bool CarmenReader::ReadOne() {
@@ -451,12 +455,20 @@ bool CarmenReader::Next(CarmenRecord* record) {
   auto stamp_of = [](const CarmenRecord& r) {
     return r.type == CarmenRecord::Type::kLaser ? r.scan.stamp : r.odometry.stamp;
   };
-  // Read until the oldest pending record is older than the newest by more than the
-  // window (nothing later read may go before it any more), or the stream ends.
-  while (!eof_ && (pending_.empty() ||
-                   *newest_read_ - stamp_of(pending_.front()) <= options_.reorder_window)) {
-    ReadOne();
-  }
+  // Read until the oldest pending record is older than the newest of its own stream by
+  // more than the window (nothing later read may go before it any more), or the stream
+  // ends. Its own stream's: a stream stamped by a clock running ahead of the other's
+  // would otherwise leave the other none of the window (intel's laser lines step back by
+  // 0.9 s). Past the clock shifts that LoadSensorLog looks for, the newest of either
+  // stream settles it, so that a stream that stopped does not hold the rest in memory.
+  auto settled = [&](const CarmenRecord& r) {
+    const Time t = stamp_of(r);
+    const std::optional<Time>& own =
+        r.type == CarmenRecord::Type::kLaser ? newest_laser_read_ : newest_odometry_read_;
+    return *own - t > options_.reorder_window ||
+           *newest_read_ - t > options_.reorder_window + kMaxStreamClockShift;
+  };
+  while (!eof_ && (pending_.empty() || !settled(pending_.front()))) ReadOne();
   if (pending_.empty()) return false;
   *record = std::move(pending_.front());
   pending_.pop_front();

@@ -7,9 +7,11 @@
 // by ParseTimeSeconds, and every bad line is reported as "line N: problem", never fatal
 // and never silent. Records come out in time order: the reader sorts within a bounded
 // window of data time and reports what it reordered and what came too late to place.
-// Lateness is per stream (laser, odometry): a stream stamped by a clock that runs behind
-// the other's by more than the window comes out whole and in its own order, after
-// records of the other stream that are newer (LoadSensorLog then aligns the clocks).
+// Ordering and lateness are per stream (laser, odometry): each is sorted within the whole
+// window against its own newest record, so a stream stamped by a clock up to
+// kMaxStreamClockShift apart from the other's comes out whole and in its own order,
+// interleaved with the other by stamp only within the window (LoadSensorLog then aligns
+// the clocks).
 
 #include <array>
 #include <cstdint>
@@ -49,6 +51,10 @@ struct LogProblem {
   LogProblemKind kind = LogProblemKind::kWrongFieldCount;
   std::string detail;  // what exactly, for the user
 };
+
+// How far the two streams' clocks may be apart and still be sorted each within the whole
+// reorder window (LoadSensorLog searches as far for the shift between them).
+constexpr Duration kMaxStreamClockShift = Duration::Milliseconds(30000);
 
 struct CarmenReadOptions {
   // Records are sorted within this much data time: a record older than the newest one
@@ -159,6 +165,8 @@ class CarmenReader {
   std::deque<CarmenRecord> pending_;
   CarmenRecord parsed_;  // scratch record for parsing
   std::optional<Time> newest_read_;
+  std::optional<Time> newest_laser_read_;
+  std::optional<Time> newest_odometry_read_;
   std::optional<Time> last_given_laser_;
   std::optional<Time> last_given_odometry_;
   std::optional<Time> previous_odometry_stamp_;

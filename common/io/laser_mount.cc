@@ -33,9 +33,10 @@ struct WindowMotion {
 };
 
 // The mount M with M b = a M over `windows`, in closed form: the translations give
-// R(phi) t_b - (R_a - I) m = t_a, linear in (cos phi, sin phi, m) and solved as such: the
-// length of (cos phi, sin phi) left free takes up a scale error of the odometry's
-// translations. Nothing when the turns do not pin m down.
+// R(phi) t_b - (R_a - I) m = t_a, linear in (cos phi, sin phi, m) and solved as such,
+// with the length of (cos phi, sin phi) left free: a scale error of the odometry's
+// translations scales the solution, and is divided out. Nothing when the turns do not
+// pin m down.
 std::optional<Pose2D> FitMount(const std::vector<WindowMotion>& windows) {
   // m is seen only through turns: sum (R_a - I)^T (R_a - I) = sum 2 (1 - cos turn) I.
   // Ask for as much as twenty turns of 0.1 rad give.
@@ -54,7 +55,9 @@ std::optional<Pose2D> FitMount(const std::vector<WindowMotion>& windows) {
   }
   const Eigen::Vector4d joint = joint_normal.ldlt().solve(joint_rhs);
   if (!joint.allFinite() || std::hypot(joint(0), joint(1)) < 1e-6) return std::nullopt;
-  return Pose2D(joint(2), joint(3), std::atan2(joint(1), joint(0)));
+  // A scale error s of the odometry's translations scales the whole solution by s.
+  const double scale = std::hypot(joint(0), joint(1));
+  return Pose2D(joint(2) / scale, joint(3) / scale, std::atan2(joint(1), joint(0)));
 }
 
 double Residual(const WindowMotion& w, const Pose2D& mount) {
@@ -129,7 +132,7 @@ LaserMountCheck CheckLaserMount(const std::vector<Pose2D>& robot_from_laser,
   if (fit && std::hypot(fit->x, fit->y) <= options.max_mount_m) {
     check.fixed = fit;
     how << "from the two poses' motion over " << windows_used << " windows of "
-        << options.window_scans << " scans (the mounts drift smoothly)";
+        << std::max(1, options.window_scans) << " scans (the mounts drift smoothly)";
   } else if (std::hypot(check.median.x, check.median.y) <= options.max_mount_m) {
     check.fixed = check.median;
     how << "the median (" << why_not_motion << ")";

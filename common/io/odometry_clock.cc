@@ -1,6 +1,8 @@
 #include "common/io/odometry_clock.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mrslam {
 namespace {
@@ -74,11 +76,20 @@ std::optional<OdometryClockOffset> EstimateOdometryClockOffset(
       path.push_back({sample.stamp, *sample.odom_from_robot});
     }
   }
-  const int window = std::max(1, options.window_scans);
   if (path.size() < kMinSamples || scan_stamps.size() != scan_odometry.size() ||
-      scan_stamps.size() < kMinSamples + static_cast<size_t>(window)) {
+      scan_stamps.size() < 2 * kMinSamples) {
     return std::nullopt;
   }
+  std::vector<int64_t> periods;
+  for (size_t i = 1; i < scan_stamps.size(); ++i) {
+    if (scan_stamps[i] > scan_stamps[i - 1])
+      periods.push_back((scan_stamps[i] - scan_stamps[i - 1]).ns());
+  }
+  if (periods.empty()) return std::nullopt;
+  std::nth_element(periods.begin(), periods.begin() + periods.size() / 2, periods.end());
+  const int64_t period_ns = periods[periods.size() / 2];
+  const int window = static_cast<int>(std::clamp<int64_t>(
+      options.window.ns() / period_ns, 1, static_cast<int64_t>(scan_stamps.size() - kMinSamples)));
   // The mismatch grows with the distance from the true shift (by the change of speed
   // over a window times it) until the shift passes a window's length, so a coarse search
   // finds its valley and finer ones, around the best so far, its bottom. A shift counts only if it
@@ -104,10 +115,12 @@ std::optional<OdometryClockOffset> EstimateOdometryClockOffset(
     }
     return best != nullptr ? std::optional(*best) : std::nullopt;
   };
-  // Levels ten times finer each, from about a tenth of the search down to `step`.
+  // Levels ten times finer each, down to `step` (OdometryClockOptions.search says from
+  // where).
   const Duration fine = std::max(options.step, Duration::Milliseconds(1));
+  const Duration coarsest = std::min(options.search / 10, options.window / 2);
   Duration level = fine;
-  while (level * 10 * 10 <= options.search) level = level * 10;
+  while (level <= coarsest / 10) level = level * 10;
   const int64_t coarse_steps = options.search.ns() / level.ns();
   try_shifts(level * -coarse_steps, level * coarse_steps, level);
   std::optional<std::pair<Duration, MeanMismatch>> bottom = best_of_tried();
@@ -124,7 +137,9 @@ std::optional<OdometryClockOffset> EstimateOdometryClockOffset(
   best.offset = bottom->first;
   best.mismatch_at_offset_m = bottom->second.mean_m;
   best.windows = bottom->second.windows;
-  best.mismatch_at_zero_m = at_zero.mean_m;
+  best.windows_at_zero = at_zero.windows;
+  best.mismatch_at_zero_m =
+      at_zero.windows > 0 ? at_zero.mean_m : std::numeric_limits<double>::infinity();
   // A robot that never moves matches at every shift: there is nothing to tell.
   if (at_zero.mean_m == 0.0 && best.mismatch_at_offset_m == 0.0) return std::nullopt;
   return best;

@@ -26,20 +26,25 @@ struct OdometryClockOffset {
   // Mean mismatch, m, between the motion of the laser lines' poses over a window of
   // scans and the ODOM stream's motion over the same stamps, read at no shift and at
   // `offset` (translation plus heading times 1 m).
+  // At no shift: +infinity when the two streams do not overlap as stamped.
   double mismatch_at_zero_m = 0.0;
   double mismatch_at_offset_m = 0.0;
-  size_t windows = 0;  // scan windows that the mismatch at `offset` averaged
+  size_t windows = 0;          // scan windows that the mismatch at `offset` averaged
+  size_t windows_at_zero = 0;  // and at no shift
 };
 
 struct OdometryClockOptions {
-  // Offsets tried: -search .. +search, first at steps of about a tenth of it, then ten
-  // times finer around the best until `step`. Hosts without time sync disagree by
-  // seconds; a stream further off than this is not found.
+  // Offsets tried: -search .. +search, first at steps of a power of ten times `step` of
+  // at most a tenth of the search and half the window (the mismatch's valley is about a
+  // window wide either side of the true shift), then ten times finer around the best
+  // until `step`. Hosts without time sync disagree by seconds; a stream further off
+  // than this is not found.
   Duration search = Duration::Seconds(30.0);
   Duration step = Duration::Milliseconds(5);
-  // The motion compared is over this many scans, so that speeds change within it (the
-  // motion over a window does not depend on the shift while the speed is constant).
-  int window_scans = 10;
+  // The motion compared is over windows of scans this long (in scans: this over the
+  // median scan period), so that speeds change within one (the motion over a window does
+  // not depend on the shift while the speed is constant).
+  Duration window = Duration::Seconds(2.0);
 };
 
 // The best-matching shift of `odometry` (samples without a pose are ignored) against the

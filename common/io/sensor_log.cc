@@ -92,9 +92,13 @@ Duration AlignOdometryClock(const CarmenLog& carmen, std::vector<OdometrySample>
        << Seconds(ahead ? estimate->offset : -estimate->offset) << " s "
        << (ahead ? "ahead of" : "behind") << " the laser's (another host's clock?): "
        << "their motion matches the laser lines' poses there (mean mismatch "
-       << estimate->mismatch_at_offset_m << " m over " << estimate->windows << " windows, "
-       << estimate->mismatch_at_zero_m << " m as stamped); "
-       << "moved onto the laser clock\n";
+       << estimate->mismatch_at_offset_m << " m over " << estimate->windows << " windows, ";
+  if (estimate->windows_at_zero > 0) {
+    line << estimate->mismatch_at_zero_m << " m as stamped); ";
+  } else {
+    line << "the two do not overlap as stamped); ";
+  }
+  line << "moved onto the laser clock\n";
   *summary << line.str();
   return -estimate->offset;
 }

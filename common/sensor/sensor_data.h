@@ -53,12 +53,12 @@ struct LaserScan {
 
 // Puts a scan whose beams run clockwise (angle_increment < 0: a laser mounted upside
 // down, a driver that counts the other way) into counter-clockwise order, the same beams
-// at the same bearings. The algorithms assume increasing bearings (the negative
-// information's view, the scan matcher's beam lookup): intel.clf as ROBOTLASER1 lines
-// with its beams reversed gave 0.100 m against 0.051 m. Every way a scan comes in (the
-// CARMEN reader, recordings, DDS) calls this.
+// at the same bearings. The filter's view of a scan for the negative information
+// (common/slam/laser_view.h) takes increasing bearings only: intel.clf as ROBOTLASER1
+// lines with its beams reversed gave 0.100 m against 0.051 m. The CARMEN reader, the
+// recordings and the DDS conversion call this on every scan they make.
 inline void PutBeamsInBearingOrder(LaserScan* scan) {
-  if (scan->angle_increment >= 0.0 || scan->ranges.empty()) return;
+  if (!(scan->angle_increment < 0.0) || scan->ranges.empty()) return;  // NaN stays as it is
   scan->angle_min += static_cast<double>(scan->ranges.size() - 1) * scan->angle_increment;
   scan->angle_increment = -scan->angle_increment;
   std::reverse(scan->ranges.begin(), scan->ranges.end());

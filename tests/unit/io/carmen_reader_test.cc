@@ -269,6 +269,29 @@ TEST_F(CarmenReaderTest, AStreamWhoseClockRunsBehindByMoreThanTheWindowLosesNoth
       << problems[0].detail;
 }
 
+TEST_F(CarmenReaderTest, AStreamBehindTheOtherKeepsItsWholeWindowToSortIn) {
+  // The laser's stamps step back by 0.3 s (as intel's do by up to 0.9 s) while the ODOM
+  // stream's clock runs 3 s ahead: within the laser stream's own window, nothing is late.
+  CarmenReadOptions options;
+  options.reorder_window = Duration::Milliseconds(500);
+  std::string text;
+  for (int k = 0; k < 20; ++k) {
+    const double t = 10.0 + 0.2 * k - (k == 10 ? 0.5 : 0.0);  // 11.5 after 11.8
+    text += Flaser(3, std::to_string(t)) + Odom(std::to_string(13.0 + 0.2 * k));
+  }
+  Read(text, options);
+  EXPECT_EQ(reader_->stats().dropped_late, 0u);
+  EXPECT_EQ(records_.size(), 40u);
+  std::optional<Time> previous_laser;
+  for (const CarmenRecord& r : records_) {
+    if (r.type != CarmenRecord::Type::kLaser) continue;
+    if (previous_laser) {
+      EXPECT_LE(*previous_laser, StampOf(r));
+    }
+    previous_laser = StampOf(r);
+  }
+}
+
 TEST_F(CarmenReaderTest, TakesFlaserMountingFromTheHeaderComment) {
   Read(
       "# static laser tf in bag (base_link->laser): [((0, 1211, 520329000, 'base_link'), "
