@@ -3,24 +3,33 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace mrslam {
 namespace {
 
-// A robot that speeds up, slows down and turns back and forth, as a wheelchair does in
-// a corridor: its pose every millisecond for `seconds`, integrated finely.
+// A robot that speeds up, slows down and turns both ways, as a wheelchair does in a
+// corridor: its pose every millisecond for `seconds`, integrated finely.
 std::vector<Pose2D> Path(double seconds) {
+  // Speed and turn rate change every second to new pseudo-random values: not periodic,
+  // or a shift by a period would match as well as the true one.
   constexpr double kDt = 0.001;
+  std::mt19937 random(11);
+  auto uniform = [&random](double low, double high) {
+    return low + (high - low) * static_cast<double>(random()) / random.max();
+  };
   std::vector<Pose2D> path;
-  double x = 0.0, y = 0.0;
+  double x = 0.0, y = 0.0, heading = 0.0, speed = 0.5, turn_rate = 0.0;
   for (int k = 0; k * kDt <= seconds + 1.0; ++k) {
-    const double t = k * kDt;
-    const double heading = 0.8 * std::sin(0.3 * t);
+    if (k % 1000 == 0) {
+      speed = uniform(0.1, 0.9);
+      turn_rate = uniform(-0.6, 0.6);
+    }
     path.emplace_back(x, y, heading);
-    const double speed = 0.5 + 0.4 * std::sin(0.7 * t);
     x += speed * std::cos(heading) * kDt;
     y += speed * std::sin(heading) * kDt;
+    heading += turn_rate * kDt;
   }
   return path;
 }
@@ -103,13 +112,23 @@ TEST(OdometryClockTest, TooLittleToCompareTellsNothing) {
 }
 
 TEST(OdometryClockTest, AShiftThatSlidesMostScansOffTheOdometryDoesNotWin) {
-  // The ODOM stream covers only the first 20 s of 60 s of scans; the shift found must
-  // be the true one, not one that keeps a handful of windows that happen to match.
+  // The ODOM stream covers only the first 20 s of 60 s of scans, and the first 8 s of
+  // scans carry the poses that the ODOM stream passes 12 s later: a shift of 12 s keeps
+  // some 30 windows, each matching exactly. The true shift, 0.3 s, keeps three times as
+  // many; the few that match best must not win.
   Streams streams = MakeStreams(0.3);
   streams.odometry.resize(400);
+  const std::vector<Pose2D> path = Path(60.0);
+  // Moved so that the scans' path has no jump at 8 s (motion is compared, not poses).
+  const Pose2D joined = At(path, 8.0) * At(path, 8.0 + 12.0 - 0.3).inverse();
+  for (size_t i = 0; i < streams.scan_stamps.size(); ++i) {
+    const double t = (streams.scan_stamps[i] - Time::FromSeconds(1000.0)).seconds();
+    if (t < 8.0) streams.scan_odometry[i] = joined * At(path, t + 12.0 - 0.3);
+  }
   const std::optional<OdometryClockOffset> estimate = Estimate(streams);
   ASSERT_TRUE(estimate.has_value());
-  EXPECT_NEAR(estimate->offset.seconds(), 0.3, 0.006);
+  // Not 12 s; the decoy's windows, which match nowhere near 0.3 s, pull it by a few ms.
+  EXPECT_NEAR(estimate->offset.seconds(), 0.3, 0.03);
 }
 
 }  // namespace
