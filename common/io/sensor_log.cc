@@ -104,16 +104,17 @@ Duration AlignOdometryClock(const CarmenLog& carmen, std::vector<OdometrySample>
 }
 
 // Gives every scan one fixed mount when the laser lines' mounts wander (laser_mount.h
-// says why it matters).
-void SteadyLaserMount(std::vector<LaserScan>* scans, const std::vector<Pose2D>& scan_odometry,
-                      std::ostream* summary) {
+// says why it matters), and returns it.
+std::optional<Pose2D> SteadyLaserMount(std::vector<LaserScan>* scans,
+                                       const std::vector<Pose2D>& scan_odometry,
+                                       std::ostream* summary) {
   std::vector<Pose2D> mounts;
   mounts.reserve(scans->size());
   for (const LaserScan& scan : *scans) mounts.push_back(scan.robot_from_laser);
   const LaserMountCheck check = CheckLaserMount(mounts, scan_odometry);
-  if (!check.fixed) return;
+  if (!check.fixed) return std::nullopt;
   for (LaserScan& scan : *scans) scan.robot_from_laser = *check.fixed;
-  if (summary == nullptr) return;
+  if (summary == nullptr) return check.fixed;
   std::ostringstream line;  // not the caller's stream: its number format stays as it was
   line << std::setprecision(3) << "  laser mount: robot_pose^-1 * laser_pose wanders over the "
        << scans->size() << " laser lines (95 % within " << check.spread_m << " m and "
@@ -123,6 +124,7 @@ void SteadyLaserMount(std::vector<LaserScan>* scans, const std::vector<Pose2D>& 
        << check.fixed->x << " y " << check.fixed->y << " theta " << check.fixed->theta << ", "
        << check.how << "\n";
   *summary << line.str();
+  return check.fixed;
 }
 
 Status LoadCarmen(const std::string& path, const SensorLogOptions& options, SensorLog* log,
@@ -158,9 +160,19 @@ Status LoadCarmen(const std::string& path, const SensorLogOptions& options, Sens
     const Duration moved = AlignOdometryClock(carmen, &log->odometry, summary);
     if (moved != Duration::Zero()) {
       log->odometry_source += ", stamps moved " + Seconds(moved) + " s onto the laser clock";
+      log->corrections.push_back("ODOM stamps moved " + Seconds(moved) + " s onto the laser clock");
     }
   }
-  if (options.steady_laser_mount) SteadyLaserMount(&carmen.scans, carmen.scan_odometry, summary);
+  if (options.steady_laser_mount) {
+    const std::optional<Pose2D> mount =
+        SteadyLaserMount(&carmen.scans, carmen.scan_odometry, summary);
+    if (mount) {
+      std::ostringstream phrase;
+      phrase << std::setprecision(3) << "one laser mount for every scan (x " << mount->x << " y "
+             << mount->y << " theta " << mount->theta << "; robot_pose^-1 * laser_pose wandered)";
+      log->corrections.push_back(phrase.str());
+    }
+  }
   log->scans = std::move(carmen.scans);
   log->scan_odometry = std::move(carmen.scan_odometry);
   return Status::Ok();
@@ -178,6 +190,14 @@ Status LoadSensorLog(const std::string& path, const SensorLogOptions& options, S
     return Status::Error(path + ": no odometry and no laser samples");
   }
   return Status::Ok();
+}
+
+std::string CorrectionsText(const SensorLog& log) {
+  std::string text;
+  for (const std::string& correction : log.corrections) {
+    text += (text.empty() ? "; as read: " : "; ") + correction;
+  }
+  return text;
 }
 
 bool BunchedStamps(const std::vector<OdometrySample>& odometry) {

@@ -50,7 +50,14 @@ struct SensorLog {
   std::vector<Pose2D> scan_odometry;
   // Where `odometry` came from, in words (for the summary and the tools' reports).
   std::string odometry_source;
+  // What the loader changed in the inputs as read (ODOM stamps moved onto the laser's
+  // clock, one fixed laser mount), a phrase each, for services to say in their health.
+  std::vector<std::string> corrections;
 };
+
+// "" when the loader changed nothing, else "; as read: " and the corrections, "; "
+// between them.
+std::string CorrectionsText(const SensorLog& log);
 
 // Reads `path` by its extension. Problems of the input (bad lines, reordered stamps,
 // damaged records) are written to `summary` when given; they are not errors. An error is

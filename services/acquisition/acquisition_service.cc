@@ -95,7 +95,8 @@ AcquisitionService::AcquisitionService(const AcquisitionOptions& options,
   } else {
     spdlog::info("mrslam/gyro: the source has no gyro; not published");
   }
-  PublishHealth(ServiceState::kStarting, "loaded " + options.source(), true);
+  PublishHealth(ServiceState::kStarting, "loaded " + options.source() + CorrectionsText(log_),
+                true);
 }
 
 void AcquisitionService::Stop() {
@@ -203,7 +204,8 @@ void AcquisitionService::Run() {
   const ReplayClock clock(first, std::chrono::steady_clock::now(), options_.rate());
   const Duration tick = Duration::Seconds(options_.clock_period_s());
   Time next_tick = first;
-  PublishHealth(ServiceState::kOk, "replaying " + options_.source(), true);
+  const std::string replaying = "replaying " + options_.source() + CorrectionsText(log_);
+  PublishHealth(ServiceState::kOk, replaying, true);
   for (const SensorEvent& event : events) {
     while (next_tick <= event.stamp) {
       if (!WaitUntil(clock.DueAt(next_tick))) break;
@@ -213,7 +215,7 @@ void AcquisitionService::Run() {
     if (!WaitUntil(clock.DueAt(event.stamp))) break;
     data_time_ = event.stamp;
     PublishEvent(event);
-    PublishHealth(ServiceState::kOk, "replaying " + options_.source(), false);
+    PublishHealth(ServiceState::kOk, replaying, false);
   }
   const bool completed = !stop_;
   spdlog::info("{} after {} samples (data time {:.3f} s)",

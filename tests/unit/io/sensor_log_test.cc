@@ -131,6 +131,8 @@ TEST(SensorLogTest, OdomLinesStampedByAnotherClockAreMovedOntoTheLasers) {
   EXPECT_NE(summary.str().find("odometry clock: the ODOM stamps run 2.50"), std::string::npos)
       << summary.str();
   EXPECT_NE(summary.str().find("ahead of the laser's"), std::string::npos) << summary.str();
+  ASSERT_EQ(log.corrections.size(), 1u);
+  EXPECT_EQ(CorrectionsText(log), "; as read: ODOM stamps moved -2.500 s onto the laser clock");
 
   SensorLogOptions as_stamped;
   as_stamped.align_odometry_clock = false;
@@ -146,6 +148,8 @@ TEST(SensorLogTest, OdomLinesOnTheLasersClockKeepTheirStamps) {
   ASSERT_TRUE(LoadSensorLog(WriteShiftedCarmen("unshifted.clf", 0.0), &log, &summary).ok());
   EXPECT_NEAR(log.odometry.front().stamp.seconds(), 100.0, 1e-6);
   EXPECT_EQ(summary.str().find("odometry clock"), std::string::npos) << summary.str();
+  EXPECT_TRUE(log.corrections.empty());
+  EXPECT_EQ(CorrectionsText(log), "");
 }
 
 // ROBOTLASER1 lines over a path with turns whose laser_pose was written in a frame that
@@ -183,6 +187,10 @@ TEST(SensorLogTest, ALaserMountThatWandersIsReplacedByOneFixedMount) {
   EXPECT_NE(summary.str().find("laser mount: robot_pose^-1 * laser_pose wanders"),
             std::string::npos)
       << summary.str();
+  ASSERT_EQ(log.corrections.size(), 1u);
+  EXPECT_NE(CorrectionsText(log).find("; as read: one laser mount for every scan (x "),
+            std::string::npos)
+      << CorrectionsText(log);
 
   SensorLogOptions as_written;
   as_written.steady_laser_mount = false;
