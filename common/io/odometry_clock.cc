@@ -92,9 +92,9 @@ std::optional<OdometryClockOffset> EstimateOdometryClockOffset(
       options.window.ns() / period_ns, 1, static_cast<int64_t>(scan_stamps.size() - kMinSamples)));
   // The mismatch grows with the distance from the true shift (by the change of speed
   // over a window times it) until the shift passes a window's length, so a coarse search
-  // finds its valley and finer ones, around the best so far, its bottom. A shift counts only if it
-  // keeps at least half the windows that the best-covered shift keeps: one that slides most scans
-  // off the path's ends would otherwise win on the few left.
+  // finds its valley and finer ones, around the best so far, its bottom. A shift counts
+  // only if it keeps at least half the windows that the best-covered shift keeps: one
+  // that slides most scans off the path's ends would otherwise win on the few left.
   std::vector<std::pair<Duration, MeanMismatch>> tried;
   auto try_shifts = [&](Duration from, Duration to, Duration step) {
     for (Duration shift = from; shift <= to; shift += step) {
@@ -127,8 +127,9 @@ std::optional<OdometryClockOffset> EstimateOdometryClockOffset(
   if (!bottom || bottom->second.windows < kMinSamples) return std::nullopt;
   while (level > fine) {
     const Duration around = bottom->first;
-    try_shifts(around - level, around + level, level / 10 < fine ? fine : level / 10);
-    level = level / 10 < fine ? fine : level / 10;
+    const Duration finer = std::max(fine, level / 10);
+    try_shifts(around - level, around + level, finer);
+    level = finer;
     bottom = best_of_tried();
   }
   const MeanMismatch at_zero =
