@@ -13,6 +13,8 @@ mrslam_add_library(slam
     fastslam.h fastslam.cc
     curve_chords.h curve_chords.cc
     mcl.h mcl.cc
+    pose_graph.h pose_graph.cc
+    loop_closure.h loop_closure.cc
   PROTOS fastslam_options.proto map_match_options.proto line_noise_options.proto
   DEPS mrslam::geometry mrslam::time mrslam::sensor mrslam::map mrslam::status mrslam::config
     mrslam::motion mrslam::pose Eigen3::Eigen

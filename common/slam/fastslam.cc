@@ -13,6 +13,7 @@
 #include "common/geometry/pose_mean.h"
 #include "common/slam/curve_chords.h"
 #include "common/slam/laser_view.h"
+#include "common/slam/pose_graph.h"
 #include "common/slam/resampling.h"
 
 namespace mrslam::slam {
@@ -113,6 +114,9 @@ void FastSlam::Initialize(Time stamp, const Pose2D& map_from_robot) {
   best_ = 0;
   stats_ = FastSlamStats();
   scan_match_.Reset();
+  loop_keyframes_.clear();
+  since_loop_keyframe_ = Pose2D();
+  since_loop_keyframe_covariance_.setZero();
   last_fused_time_ = stamp;
   initialized_ = true;
 }
@@ -524,7 +528,8 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
   if (unknown_s_ > 0.0) ++stats_.unknown_motion_updates;
   // Initialize left no reference scan, so the first fused scan only becomes one.
   current_points_.reset();
-  if (scan && (options_.scan_match().enabled() || options_.map_match().enabled())) {
+  if (scan && (options_.scan_match().enabled() || options_.map_match().enabled() ||
+               options_.loop_closure().enabled())) {
     current_points_ = MakeScanPoints(*scan, options_.scan_match());
   }
   if (options_.scan_match().enabled()) {
@@ -536,6 +541,7 @@ UpdateResult FastSlam::Update(const LineScan& lines, const LaserScan* scan) {
                                              &delta_, &delta_covariance_, &pending_);
   }
   last_fused_time_ = time_;
+  if (options_.loop_closure().enabled()) KeepLoopKeyframe(lines.stamp);
 
   // Per-line likelihood floor: the density at the floor's Mahalanobis distance for an
   // innovation covariance of twice the line's noise (a landmark about as uncertain as
@@ -683,8 +689,28 @@ std::vector<PathPose> FastSlam::MeanPath() const {
   return slam::MeanPath(leaves, NormalizeLogWeights(log_weights), pending_);
 }
 
-std::vector<PathPose> FastSlam::EstimatedPath() const {
-  return options_.path_estimate() == FastSlamOptions::WEIGHTED_MEAN ? MeanPath() : BestPath();
+std::vector<PathPose> FastSlam::EstimatedPath(LoopClosureStats* loop_stats) const {
+  std::vector<PathPose> path =
+      options_.path_estimate() == FastSlamOptions::WEIGHTED_MEAN ? MeanPath() : BestPath();
+  if (!options_.loop_closure().enabled()) return path;
+  return CloseLoops(path, loop_keyframes_, options_.loop_closure(), options_.scan_match(),
+                    loop_stats);
+}
+
+void FastSlam::KeepLoopKeyframe(Time stamp) {
+  since_loop_keyframe_covariance_ = ComposedCovariance(
+      since_loop_keyframe_, since_loop_keyframe_covariance_, delta_, delta_covariance_);
+  since_loop_keyframe_ = since_loop_keyframe_ * delta_;
+  if (!current_points_) return;
+  const LoopClosureOptions& o = options_.loop_closure();
+  if (!loop_keyframes_.empty() &&
+      since_loop_keyframe_.translation().norm() < o.keyframe_spacing_m() &&
+      std::abs(since_loop_keyframe_.theta) < DegToRad(o.keyframe_spacing_deg())) {
+    return;
+  }
+  loop_keyframes_.push_back({stamp, *current_points_, since_loop_keyframe_covariance_});
+  since_loop_keyframe_ = Pose2D();
+  since_loop_keyframe_covariance_.setZero();
 }
 
 uint32_t FastSlam::BestLandmarkCount() const {

@@ -51,6 +51,7 @@
 #include "common/slam/fastslam_options.pb.h"
 #include "common/slam/landmark_store.h"
 #include "common/slam/line_noise_estimator.h"
+#include "common/slam/loop_closure.h"
 #include "common/slam/path_tree.h"
 #include "common/slam/scan_match_odometry.h"
 #include "common/status/status.h"
@@ -140,8 +141,11 @@ class FastSlam {
   uint32_t BestLandmarkCount() const;
   // The weighted mean of all particles' paths (path_tree.h MeanPath), the same rows.
   std::vector<PathPose> MeanPath() const;
-  // The path FastSlamOptions.path_estimate chooses: BestPath or MeanPath.
-  std::vector<PathPose> EstimatedPath() const;
+  // The path FastSlamOptions.path_estimate chooses: BestPath or MeanPath, its loops
+  // closed when FastSlamOptions.loop_closure is enabled (`loop_stats`, if given, says how).
+  std::vector<PathPose> EstimatedPath(LoopClosureStats* loop_stats = nullptr) const;
+  // The fused scans kept for loop closure.
+  const std::vector<LoopKeyframe>& loop_keyframes() const { return loop_keyframes_; }
 
   // Moves particle i (tests; re-localisation of a kidnapped robot). Its path gets no row.
   void SetParticlePose(int i, const Pose2D& map_from_robot) { particles_[i].pose = map_from_robot; }
@@ -237,6 +241,9 @@ class FastSlam {
   Eigen::Matrix3d PriorCovariance(const Pose2D& pose_at_update) const;
   // Adds the floors of the motion prior (min_prior_sigma_*) to a covariance of (x, y, theta).
   void AddPriorFloors(Eigen::Matrix3d* cov) const;
+  // Keeps the scan being fused (current_points_) for loop closure if the robot has moved
+  // LoopClosureOptions.keyframe_spacing_* since the last one kept.
+  void KeepLoopKeyframe(Time stamp);
   void Resample(const std::vector<double>& weights);
 
   FastSlamOptions options_;
@@ -267,6 +274,9 @@ class FastSlam {
   FastSlamStats stats_;  // its scan_match part lives in scan_match_
   Time last_fused_time_;
   std::optional<ScanPoints> current_points_;  // beams of the scan being fused
+  std::vector<LoopKeyframe> loop_keyframes_;
+  Pose2D since_loop_keyframe_;  // the motion since the last of them, and its covariance
+  Eigen::Matrix3d since_loop_keyframe_covariance_ = Eigen::Matrix3d::Zero();
   // Scratch reused across particles.
   std::vector<uint32_t> candidates_;
   std::vector<LineAssociation> associations_;

@@ -352,10 +352,14 @@ int RunSlam(const SlamFlags& flags) {
   if (Status s = Feed(log, flags, estimator.get(), &run); !s.ok()) return Fail(s.message());
 
   eval::Trajectory trajectory = run.online;
+  slam::LoopClosureStats loops;
+  double loops_s = 0.0;
   if (!flags.online) {
-    for (const slam::PathPose& p : estimator->filter().EstimatedPath()) {
+    const auto started = std::chrono::steady_clock::now();
+    for (const slam::PathPose& p : estimator->filter().EstimatedPath(&loops)) {
       trajectory.push_back({p.stamp, p.map_from_robot});
     }
+    loops_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   }
   if (Status st = eval::WriteTrajectoryFile(trajectory, flags.trajectory); !st.ok()) {
     return Fail(st.message());
@@ -366,6 +370,12 @@ int RunSlam(const SlamFlags& flags) {
     }
   }
   if (!flags.quiet) PrintSummary(options, *estimator, run);
+  if (!flags.quiet && !flags.online && options.fastslam().loop_closure().enabled()) {
+    std::fprintf(stderr,
+                 "mrslam slam: loop closure: %d keyframes, %d matched against an earlier pass "
+                 "of %d tried, %d of those kept by the pose graph (%d steps); the path in %.2f s\n",
+                 loops.keyframes, loops.matched, loops.tried, loops.kept, loops.iterations, loops_s);
+  }
   return 0;
 }
 

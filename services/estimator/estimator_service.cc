@@ -1,5 +1,6 @@
 #include "services/estimator/estimator_service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -586,10 +587,11 @@ void EstimatorService::SpinOnce(Duration timeout) {
 
 void EstimatorService::WriteTrajectory(bool final) {
   if (options_.trajectory_out().empty() || !estimator_) return;
-  last_trajectory_write_ = std::chrono::steady_clock::now();
+  const auto started = std::chrono::steady_clock::now();
   updates_at_trajectory_write_ = updates_;
   eval::Trajectory trajectory;
-  for (const slam::PathPose& p : estimator_->filter().EstimatedPath()) {
+  slam::LoopClosureStats loops;
+  for (const slam::PathPose& p : estimator_->filter().EstimatedPath(&loops)) {
     trajectory.push_back({p.stamp, p.map_from_robot});
   }
   std::ostringstream text;
@@ -599,16 +601,25 @@ void EstimatorService::WriteTrajectory(bool final) {
     warnings_.Warn("trajectory", "trajectory: " + status.message());
     return;
   }
+  last_trajectory_write_ = std::chrono::steady_clock::now();
+  last_trajectory_write_took_ = last_trajectory_write_ - started;
   if (final) {
     spdlog::info("wrote the estimated path ({} poses) to {}", trajectory.size(),
                  options_.trajectory_out());
+    if (estimator_->filter().options().loop_closure().enabled()) {
+      spdlog::info(
+          "loop closure: {} keyframes, {} matched against an earlier pass of {} tried, {} of "
+          "those kept by the pose graph",
+          loops.keyframes, loops.matched, loops.tried, loops.kept);
+    }
   }
 }
 
 void EstimatorService::MaybeWriteTrajectory() {
   if (options_.trajectory_out().empty() || updates_ == updates_at_trajectory_write_) return;
   if (std::chrono::steady_clock::now() - last_trajectory_write_ <
-      std::chrono::duration<double>(options_.trajectory_period_s())) {
+      std::max(std::chrono::duration<double>(options_.trajectory_period_s()),
+               10.0 * last_trajectory_write_took_)) {
     return;
   }
   WriteTrajectory(/*final=*/false);

@@ -155,6 +155,7 @@ class EstimatorService {
   std::optional<LineMap> served_map_;
   std::chrono::steady_clock::time_point last_trajectory_write_ = std::chrono::steady_clock::now();
   uint64_t updates_at_trajectory_write_ = 0;
+  std::chrono::duration<double> last_trajectory_write_took_{0.0};
 };
 
 }  // namespace mrslam

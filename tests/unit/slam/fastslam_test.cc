@@ -258,6 +258,43 @@ TEST_F(FastSlamTest, ScanMatchingAlsoCorrectsTheRowsOfTheScansBetweenUpdates) {
   EXPECT_LT(worst, 0.02);
 }
 
+TEST_F(FastSlamTest, LoopClosureKeepsAFusedScanAsAKeyframeEveryFewDecimetres) {
+  // Scans every 0.1 s, 4 cm apart: one in five is fused (at 0.2 m of odometry), and a
+  // keyframe is kept once the fused scans have moved 0.3 m, with that motion's covariance.
+  SetUpScanMatching(true);
+  options_.mutable_loop_closure()->set_enabled(true);
+  options_.mutable_loop_closure()->set_keyframe_spacing_m(0.3);
+  auto slam = Make(FastSlamOptions::FASTSLAM1, 1);
+  Pose2D truth(-2.0, -1.0, 0.1);
+  slam->Initialize(Time::FromSeconds(0), truth);
+  for (int k = 0; k <= 40; ++k) {
+    const Time t = Time::FromSeconds(0.1 * k);
+    if (k > 0) {
+      slam->Predict(t, Eigen::Vector2d(0.4, 0.0));
+      truth = truth * Pose2D(0.04, 0.0, 0.0);
+    }
+    const LaserScan scan = ScanWalls(kRoomWithCorner, truth, t);
+    slam->Update(SeeWalls(kRoomWithCorner, truth, t), &scan);
+  }
+  // 1.6 m in fused steps of 0.2 m: the first scan, then every second fused one.
+  const std::vector<LoopKeyframe>& keyframes = slam->loop_keyframes();
+  ASSERT_EQ(keyframes.size(), 5u);
+  EXPECT_EQ(keyframes[1].stamp, Time::FromSeconds(1.0));
+  EXPECT_FALSE(keyframes[1].points.points.empty());
+  EXPECT_EQ(keyframes[0].motion_covariance.trace(), 0.0);
+  EXPECT_GT(keyframes[1].motion_covariance.trace(), 0.0);
+  // No loop in a straight line: the path is the filter's, row for row.
+  LoopClosureStats stats;
+  const std::vector<PathPose> path = slam->EstimatedPath(&stats);
+  EXPECT_EQ(stats.keyframes, 5);
+  EXPECT_EQ(stats.matched, 0);
+  ASSERT_EQ(path.size(), slam->BestPath().size());
+  EXPECT_EQ(path.back().map_from_robot.x, slam->BestPath().back().map_from_robot.x);
+  // Initialised again: no keyframe of the old run is left.
+  slam->Initialize(Time::FromSeconds(10), Pose2D());
+  EXPECT_TRUE(slam->loop_keyframes().empty());
+}
+
 TEST_F(FastSlamTest, MatchingTheBeamsToTheMapHoldsAParticleOnIt) {
   // MCL on the known room with a 25 % speed bias in an odometry known to be poor (5 cm of
   // sigma per 0.25 m), and no lines at all: only the raw beams matched to the map's walls
