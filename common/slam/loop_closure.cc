@@ -3,6 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
 
 #include "common/geometry/angle.h"
 #include "common/pose/scan_submap.h"
@@ -45,7 +48,8 @@ std::vector<PathPose> CloseLoops(const std::vector<PathPose>& path,
     Node node{static_cast<int>(row), &k, 0.0, skipped};
     skipped.setZero();
     if (!nodes.empty()) {
-      const Pose2D step = RelativePose(path[nodes.back().row].map_from_robot, path[row].map_from_robot);
+      const Pose2D step =
+          RelativePose(path[nodes.back().row].map_from_robot, path[row].map_from_robot);
       node.travelled = nodes.back().travelled + step.translation().norm();
     }
     nodes.push_back(node);
@@ -80,26 +84,50 @@ std::vector<PathPose> CloseLoops(const std::vector<PathPose>& path,
   const double radius2 = options.search_radius_m() * options.search_radius_m();
   const double max_turn = DegToRad(options.search_heading_deg());
   const int half = options.reference_keyframes();
+  // The keyframes by grid cell of the search radius: the candidates lie in the 3 x 3 cells
+  // around a keyframe's, so that the search does not grow with the square of the path.
+  const double cell = options.search_radius_m();
+  auto cell_of = [cell](const Pose2D& p) {
+    return std::make_pair(static_cast<int64_t>(std::floor(p.x / cell)),
+                          static_cast<int64_t>(std::floor(p.y / cell)));
+  };
+  std::map<std::pair<int64_t, int64_t>, std::vector<int>> cells;
+  for (int k = 0; k < graph.num_poses(); ++k) cells[cell_of(graph.pose(k))].push_back(k);
   for (size_t i = 0; i < nodes.size(); i += std::max(1, options.keyframe_stride())) {
     const Pose2D& pi = graph.pose(static_cast<int>(i));
+    // The nearest keyframe min_travel_m of path back or more (the first of equals).
     int best = -1;
     double best_d2 = radius2;
-    for (size_t j = 0; j < i; ++j) {
-      if (nodes[i].travelled - nodes[j].travelled < options.min_travel_m()) continue;
-      const Pose2D& pj = graph.pose(static_cast<int>(j));
-      const double d2 = (pi.translation() - pj.translation()).squaredNorm();
-      if (d2 >= best_d2 || std::abs(AngleDifference(pi.theta, pj.theta)) > max_turn) continue;
-      best = static_cast<int>(j);
-      best_d2 = d2;
+    const auto [cx, cy] = cell_of(pi);
+    for (int64_t x = cx - 1; x <= cx + 1; ++x) {
+      for (int64_t y = cy - 1; y <= cy + 1; ++y) {
+        const auto found = cells.find({x, y});
+        if (found == cells.end()) continue;
+        for (const int j : found->second) {
+          if (j >= static_cast<int>(i)) break;  // ascending
+          if (nodes[i].travelled - nodes[j].travelled < options.min_travel_m()) continue;
+          const Pose2D& pj = graph.pose(j);
+          const double d2 = (pi.translation() - pj.translation()).squaredNorm();
+          if (d2 > best_d2 || (d2 == best_d2 && j > best) ||
+              std::abs(AngleDifference(pi.theta, pj.theta)) > max_turn) {
+            continue;
+          }
+          best = j;
+          best_d2 = d2;
+        }
+      }
     }
     if (best < 0) continue;
     ++s.tried;
     const Pose2D& pj = graph.pose(best);
     ScanSubmap reference(options.max_correspondence_m());
-    for (int m = std::max(0, best - half); m <= std::min<int>(nodes.size() - 1, best + half);
-         ++m) {
-      // The reference's own pass: only keyframes near `best` along it, not a later pass.
-      if (std::abs(nodes[m].travelled - nodes[best].travelled) > options.min_travel_m()) continue;
+    for (int m = std::max(0, best - half); m <= std::min<int>(nodes.size() - 1, best + half); ++m) {
+      // Not across a jump of the path (a reset of the odometry): only keyframes near
+      // `best` along it.
+      if (m >= static_cast<int>(i) ||
+          std::abs(nodes[m].travelled - nodes[best].travelled) > options.min_travel_m()) {
+        continue;
+      }
       reference.Add(nodes[m].keyframe->points, RelativePose(pj, graph.pose(m)));
     }
     const std::optional<ScanMatch> found = MatchToReference(

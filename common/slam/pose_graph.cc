@@ -40,8 +40,8 @@ int PoseGraph::AddPose(const Pose2D& initial) {
 }
 
 void PoseGraph::AddEdge(const PoseGraphEdge& edge) {
-  MRSLAM_CHECK(edge.from >= 0 && edge.from < num_poses() && edge.to >= 0 &&
-               edge.to < num_poses() && edge.from != edge.to);
+  MRSLAM_CHECK(edge.from >= 0 && edge.from < num_poses() && edge.to >= 0 && edge.to < num_poses() &&
+               edge.from != edge.to);
   edges_.push_back(edge);
 }
 
@@ -52,6 +52,7 @@ double PoseGraph::EdgeChi2(int i) const {
 }
 
 int PoseGraph::Optimize(int iterations, double cauchy_scale) {
+  MRSLAM_CHECK(cauchy_scale > 0.0);
   const int n = num_poses();
   if (n < 2 || edges_.empty()) return 0;
   int steps = 0;

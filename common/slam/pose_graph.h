@@ -18,6 +18,9 @@ struct PoseGraphEdge {
   int from = 0;
   int to = 0;
   Pose2D from_to;  // the pose `to` measured in the frame of `from`
+  // Of the error RelativePoseError, which is in the measured pose's frame; the caller's
+  // information about from_to's (x, y) in `from`'s frame is taken as it is (as g2o's SE2
+  // edges do): exact for an isotropic position or a measured turn of 0.
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
   bool robust = false;
 };

@@ -597,12 +597,13 @@ void EstimatorService::WriteTrajectory(bool final) {
   std::ostringstream text;
   eval::WriteTrajectory(trajectory, text);
   const Status status = WriteFileAtomically(options_.trajectory_out(), text.str());
+  // A failed write waits as long as a good one: the path's loops cost the same either way.
+  last_trajectory_write_ = std::chrono::steady_clock::now();
+  last_trajectory_write_took_ = last_trajectory_write_ - started;
   if (!status.ok()) {
     warnings_.Warn("trajectory", "trajectory: " + status.message());
     return;
   }
-  last_trajectory_write_ = std::chrono::steady_clock::now();
-  last_trajectory_write_took_ = last_trajectory_write_ - started;
   if (final) {
     spdlog::info("wrote the estimated path ({} poses) to {}", trajectory.size(),
                  options_.trajectory_out());

@@ -18,8 +18,8 @@ using testing::Wall;
 // 6 m on: 0.3 m steps.
 std::vector<Wall> RingCorridor() {
   std::vector<Wall> walls = {
-      {{-6, -4}, {6, -4}}, {{6, -4}, {6, 4}},   {{6, 4}, {-6, 4}},   {{-6, 4}, {-6, -4}},
-      {{-4, -2}, {4, -2}}, {{4, -2}, {4, 2}},   {{4, 2}, {-4, 2}},   {{-4, 2}, {-4, -2}},
+      {{-6, -4}, {6, -4}}, {{6, -4}, {6, 4}}, {{6, 4}, {-6, 4}}, {{-6, 4}, {-6, -4}},
+      {{-4, -2}, {4, -2}}, {{4, -2}, {4, 2}}, {{4, 2}, {-4, 2}}, {{-4, 2}, {-4, -2}},
   };
   for (const Eigen::Vector2d& c : {Eigen::Vector2d(1, -3.8), Eigen::Vector2d(5.8, 1),
                                    Eigen::Vector2d(-1, 3.8), Eigen::Vector2d(-5.8, -1)}) {
@@ -32,8 +32,8 @@ std::vector<Wall> RingCorridor() {
 }
 
 std::vector<Pose2D> RingPath(double extra_m) {
-  const std::vector<Eigen::Vector2d> corners = {{-5, -3}, {5, -3}, {5, 3}, {-5, 3}, {-5, -3},
-                                                {5, -3}};
+  const std::vector<Eigen::Vector2d> corners = {{-5, -3}, {5, -3},  {5, 3},
+                                                {-5, 3},  {-5, -3}, {5, -3}};
   std::vector<Pose2D> poses;
   double left = 36.0 + extra_m;
   for (size_t c = 0; c + 1 < corners.size() && left > 0; ++c) {
@@ -79,7 +79,8 @@ double WorstError(const std::vector<PathPose>& path, const std::vector<PathPose>
   double worst = 0.0;
   for (size_t i = from; i < path.size(); ++i) {
     worst = std::max(
-        worst, (path[i].map_from_robot.translation() - truth[i].map_from_robot.translation()).norm());
+        worst,
+        (path[i].map_from_robot.translation() - truth[i].map_from_robot.translation()).norm());
   }
   return worst;
 }
@@ -128,11 +129,11 @@ TEST(LoopClosureTest, RowsBetweenKeyframesMoveWithTheKeyframeBeforeThem) {
   // Keep every third row as a keyframe; the rows between keep their offset from it.
   std::vector<LoopKeyframe> sparse;
   for (size_t i = 0; i < c.keyframes.size(); i += 3) sparse.push_back(c.keyframes[i]);
-  const std::vector<PathPose> closed =
-      CloseLoops(c.drifted, sparse, Enabled(), ScanMatchOptions());
+  const std::vector<PathPose> closed = CloseLoops(c.drifted, sparse, Enabled(), ScanMatchOptions());
   for (size_t i = 0; i + 1 < closed.size(); ++i) {
     if (i % 3 == 2) continue;
-    const Pose2D before = RelativePose(c.drifted[i].map_from_robot, c.drifted[i + 1].map_from_robot);
+    const Pose2D before =
+        RelativePose(c.drifted[i].map_from_robot, c.drifted[i + 1].map_from_robot);
     const Pose2D after = RelativePose(closed[i].map_from_robot, closed[i + 1].map_from_robot);
     EXPECT_NEAR(after.x, before.x, 1e-9) << i;
     EXPECT_NEAR(after.theta, before.theta, 1e-9) << i;

@@ -67,10 +67,33 @@ TEST(PoseGraphTest, ComposingCarriesTheFirstHeadingErrorIntoTheSecondsPosition) 
   // The second motion's own covariance, turned into the first frame (here by 90 deg).
   Eigen::Matrix3d along = Eigen::Matrix3d::Zero();
   along(0, 0) = 0.04;
-  const Eigen::Matrix3d turned = ComposedCovariance(Pose2D(0, 0, kPi / 2), Eigen::Matrix3d::Zero(),
-                                                    Pose2D(1, 0, 0), along);
+  const Eigen::Matrix3d turned =
+      ComposedCovariance(Pose2D(0, 0, kPi / 2), Eigen::Matrix3d::Zero(), Pose2D(1, 0, 0), along);
   EXPECT_NEAR(turned(1, 1), 0.04, 1e-12);
   EXPECT_NEAR(turned(0, 0), 0.0, 1e-12);
+}
+
+TEST(PoseGraphTest, ComposedCovarianceIsTheFirstOrderPropagationAtAnyPoses) {
+  // Against numerical Jacobians of a * b, at poses with every term of them non-zero.
+  const Pose2D a(0.7, -1.2, 0.9), b(1.3, 0.4, -0.5);
+  auto compose = [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+    const Pose2D c = Pose2D(x.x(), x.y(), x.z()) * Pose2D(y.x(), y.y(), y.z());
+    return Eigen::Vector3d(c.x, c.y, c.theta);
+  };
+  Eigen::Matrix3d ja, jb;
+  const double h = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(k);
+    ja.col(k) =
+        (compose(a.vector() + step, b.vector()) - compose(a.vector() - step, b.vector())) / (2 * h);
+    jb.col(k) =
+        (compose(a.vector(), b.vector() + step) - compose(a.vector(), b.vector() - step)) / (2 * h);
+  }
+  Eigen::Matrix3d cov_a, cov_b;
+  cov_a << 0.04, 0.01, 0.002, 0.01, 0.09, -0.003, 0.002, -0.003, 0.01;
+  cov_b << 0.02, -0.005, 0.001, -0.005, 0.01, 0.0, 0.001, 0.0, 0.005;
+  const Eigen::Matrix3d expected = ja * cov_a * ja.transpose() + jb * cov_b * jb.transpose();
+  EXPECT_LT((ComposedCovariance(a, cov_a, b, cov_b) - expected).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 TEST(PoseGraphTest, ALoopEdgeTakesTheDriftOutOfTheOdometryChain) {
@@ -114,7 +137,7 @@ TEST(PoseGraphTest, AWrongRobustEdgePullsLittleAndStaysFarFromTheSolution) {
   robust.Optimize(20, 9.0);
   plain.Optimize(20, 9.0);
   EXPECT_LT(PositionError(robust, truth), 0.5 * PositionError(plain, truth));
-  EXPECT_GT(robust.EdgeChi2(robust.num_poses() - 1), 25.0);
+  EXPECT_GT(robust.EdgeChi2(static_cast<int>(robust.edges().size()) - 1), 25.0);
 }
 
 }  // namespace
