@@ -78,9 +78,8 @@ std::vector<PathPose> CloseLoops(const std::vector<PathPose>& path,
   loop_match.set_max_correspondence_m(options.max_correspondence_m());
   loop_match.set_prior_outlier_chi2(0.0);
   loop_match.set_min_inlier_fraction(options.min_inlier_fraction());
-  const double prior_xy = options.prior_sigma_xy_m();
-  const double prior_theta = DegToRad(options.prior_sigma_theta_deg());
-  const Eigen::Matrix3d prior = DiagonalCovariance(prior_xy, prior_theta);
+  const Eigen::Matrix3d prior =
+      DiagonalCovariance(options.prior_sigma_xy_m(), DegToRad(options.prior_sigma_theta_deg()));
   const double radius2 = options.search_radius_m() * options.search_radius_m();
   const double max_turn = DegToRad(options.search_heading_deg());
   const int half = options.reference_keyframes();
@@ -141,15 +140,14 @@ std::vector<PathPose> CloseLoops(const std::vector<PathPose>& path,
         position.eigenvalues().maxCoeff() > ratio * ratio * position.eigenvalues().minCoeff()) {
       continue;  // along a corridor: the beams cannot tell where on the old pass it is
     }
-    Eigen::Matrix3d covariance = found->covariance;
-    covariance(0, 0) += options.match_sigma_xy_m() * options.match_sigma_xy_m();
-    covariance(1, 1) += options.match_sigma_xy_m() * options.match_sigma_xy_m();
-    covariance(2, 2) += std::pow(DegToRad(options.match_sigma_theta_deg()), 2);
     PoseGraphEdge edge;
     edge.from = best;
     edge.to = static_cast<int>(i);
     edge.from_to = found->base_from_current;
-    edge.information = covariance.inverse();
+    edge.information =
+        (found->covariance +
+         DiagonalCovariance(options.match_sigma_xy_m(), DegToRad(options.match_sigma_theta_deg())))
+            .inverse();
     edge.robust = true;
     graph.AddEdge(edge);
     ++s.matched;
